@@ -1,0 +1,399 @@
+"""The ``esys.lsm`` namespace: LsmMpi, particles, Runnable and the interaction parameter records.
+
+LsmMpi keeps ESyS's call protocol (initNeighbourSearch, setTimeStepSize, setSpatialDomain, then
+particles, walls and interaction groups) and drives one ``engine.Simulation``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine.compat import UnsupportedEsysCall, unsupported
+from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
+from engine.compat.vec import BoundingBox, Vec3
+from engine.domain import Domain
+from engine.laws import (FrictionPrms, GravityPrms, LinDampingPrms, NRotBondedWallPrms,
+                         NRotElasticPrms, NRotElasticWallPrms, NRotFrictionPrms, RotDampingPrms,
+                         RotElasticPrms, RotFrictionPrms)
+from engine.particles import PARTICLE_TYPES
+from engine.simulation import Simulation
+
+
+def _vec(v, what: str) -> np.ndarray:
+    try:
+        a = np.array([float(c) for c in v], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{what} must be a Vec3, got {v!r}") from None
+    if a.shape != (3,):
+        raise ValueError(f"{what} must have 3 components, got {v!r}")
+    return a
+
+
+class _Sphere:
+    """Common part of NRotSphere / RotSphere (and the packers' SimpleSphere)."""
+
+    def __init__(self, id=0, posn=Vec3(), radius=1.0, mass=None, tag=0):
+        if not isinstance(id, (int, np.integer)) or isinstance(id, bool) or id < 0:
+            raise ValueError(f"{type(self).__name__}: id must be an integer >= 0, got {id!r}")
+        if not (isinstance(radius, (int, float, np.floating)) and radius > 0):
+            raise ValueError(f"{type(self).__name__}: radius must be > 0, got {radius!r}")
+        self._id = int(id)
+        self._pos = Vec3(posn)
+        self._rad = float(radius)
+        self._mass = float(mass) if mass is not None else self._rad ** 3
+        if not self._mass > 0:
+            raise ValueError(f"{type(self).__name__}: mass must be > 0, got {mass!r}")
+        self._tag = int(tag)
+        self._vel = Vec3()
+        self._angvel = Vec3()
+        self._init = Vec3(posn)
+        self._force = Vec3()
+
+    # ESyS getters and setters
+    def getId(self):
+        return self._id
+
+    def getTag(self):
+        return self._tag
+
+    def setTag(self, tag):
+        self._tag = int(tag)
+
+    def getPosn(self):
+        return self._pos
+
+    def setPosn(self, posn):
+        self._pos = Vec3(posn)
+
+    def getInitialPosn(self):
+        return self._init
+
+    def getRadius(self):
+        return self._rad
+
+    getRad = getRadius
+
+    def getMass(self):
+        return self._mass
+
+    def setMass(self, m):
+        self._mass = float(m)
+
+    def getVelocity(self):
+        return self._vel
+
+    getLinearVelocity = getVelocity
+
+    def setLinearVelocity(self, v):
+        self._vel = Vec3(v)
+
+    setVelocity = setLinearVelocity
+
+    def getForce(self):
+        return self._force
+
+    def translateBy(self, v):
+        self._pos = self._pos + Vec3(v)
+
+    def __repr__(self):
+        return f"{type(self).__name__}(id={self._id}, posn={self._pos}, radius={self._rad})"
+
+
+class NRotSphere(_Sphere):
+    """ESyS NRotSphere(id, posn, radius, mass): a sphere with 3 translational DOF."""
+
+
+class RotSphere(_Sphere):
+    """ESyS RotSphere(id, posn, radius, mass): a sphere that also rotates."""
+
+    def getAngularVelocity(self):
+        return self._angvel
+
+    getAngVel = getAngularVelocity
+
+    def setAngularVelocity(self, w):
+        self._angvel = Vec3(w)
+
+    def getOrientation(self):
+        return getattr(self, "_quat", (1.0, 0.0, 0.0, 0.0))
+
+
+class SimpleSphere(_Sphere):
+    """A packer's sphere (mass r^3, as ESyS's SimpleSphere conversion gives)."""
+
+
+class Runnable:
+    """ESyS Runnable: subclass it and implement run(); add it with add*TimeStepRunnable."""
+
+    def __init__(self):
+        pass
+
+    def run(self):
+        pass
+
+
+_PAIR_PRMS = (NRotElasticPrms, NRotFrictionPrms, RotElasticPrms, FrictionPrms, RotFrictionPrms,
+              GravityPrms, LinDampingPrms, RotDampingPrms, NRotElasticWallPrms,
+              NRotBondedWallPrms)
+
+
+class LsmMpi:
+    """ESyS LsmMpi(numWorkerProcesses, mpiDimList) on the dembatch engine."""
+
+    def __init__(self, numWorkerProcesses=1, mpiDimList=None):
+        if not isinstance(numWorkerProcesses, int) or numWorkerProcesses < 1:
+            raise ValueError(f"LsmMpi: numWorkerProcesses must be an integer >= 1, "
+                             f"got {numWorkerProcesses!r}")
+        if mpiDimList is not None:
+            dims = list(mpiDimList)
+            if len(dims) != 3 or any(not isinstance(d, int) or d < 0 for d in dims):
+                raise ValueError(f"LsmMpi: mpiDimList must be 3 integers >= 0, got {mpiDimList!r}")
+        self.numWorkerProcesses = numWorkerProcesses
+        self.mpiDimList = list(mpiDimList) if mpiDimList is not None else [0, 0, 0]
+        self._particle_type = None
+        self._grid = None
+        self._verlet = None
+        self._num_steps = 0
+        self._dt = None
+        self._two_d = False
+        self._domain = None
+        self._sim: Simulation | None = None
+        self._pending: list = []
+
+    # ----------------------------------------------------------- configuration
+    def initNeighbourSearch(self, particleType, gridSpacing, verletDist):
+        if particleType not in PARTICLE_TYPES:
+            raise ValueError(f"initNeighbourSearch: particleType must be one of "
+                             f"{', '.join(PARTICLE_TYPES)}, got {particleType!r}")
+        if self._sim is not None:
+            raise ValueError("initNeighbourSearch must be called before particles are created")
+        for name, v in (("gridSpacing", gridSpacing), ("verletDist", verletDist)):
+            if not isinstance(v, (int, float)) or not v > 0:
+                raise ValueError(f"initNeighbourSearch: {name} must be > 0, got {v!r}")
+        self._particle_type = particleType
+        self._grid = float(gridSpacing)
+        self._verlet = float(verletDist)
+
+    def setNumTimeSteps(self, numTimeSteps):
+        if not isinstance(numTimeSteps, (int, np.integer)) or numTimeSteps < 0:
+            raise ValueError(f"setNumTimeSteps: the number of steps must be an integer >= 0, "
+                             f"got {numTimeSteps!r}")
+        self._num_steps = int(numTimeSteps)
+
+    def getNumTimeSteps(self):
+        return self._num_steps
+
+    def setTimeStepSize(self, dt):
+        if not isinstance(dt, (int, float)) or not dt > 0:
+            raise ValueError(f"setTimeStepSize: dt must be > 0, got {dt!r}")
+        self._dt = float(dt)
+        if self._sim is not None:
+            self._sim.set_dt(self._dt)
+
+    def getTimeStepSize(self):
+        return self._dt
+
+    def getTimeStep(self):
+        return self._sim.step if self._sim is not None else 0
+
+    def force2dComputations(self, do2d=True):
+        if self._sim is not None and (self._sim.pair_groups or self._sim.wall_groups
+                                      or self._sim.body_groups or self._sim.damping_groups):
+            raise ValueError("force2dComputations must be called before createInteractionGroup")
+        self._two_d = bool(do2d)
+        if self._domain is not None:
+            self._set_domain(self._domain.lo, self._domain.hi, self._domain.periodic_x)
+
+    def setSpatialDomain(self, bBox, circDimList=None):
+        circ = [False, False, False] if circDimList is None else [bool(c) for c in circDimList]
+        if len(circ) != 3:
+            raise ValueError(f"setSpatialDomain: circDimList must have 3 entries, got {circDimList!r}")
+        if circ[1] or circ[2]:
+            raise unsupported("setSpatialDomain with periodic y or z",
+                              "only circDimList=[True, False, False] is periodic in dembatch")
+        self._set_domain(tuple(bBox.getMinPt()), tuple(bBox.getMaxPt()), circ[0])
+
+    def _set_domain(self, lo, hi, periodic_x):
+        self._domain = Domain(lo, hi, periodic_x=periodic_x, two_d=self._two_d)
+        if self._sim is not None:
+            if self._sim.particles.n or self._pending:
+                raise ValueError("setSpatialDomain must be called before particles are created")
+            self._sim = None
+
+    # ----------------------------------------------------------- the engine
+    def _engine(self) -> Simulation:
+        """The simulation, with every particle created so far added to it."""
+        self._ensure_sim()
+        if self._pending:
+            self._flush()
+        return self._sim
+
+    def _ensure_sim(self) -> None:
+        if self._sim is None:
+            if self._particle_type is None:
+                raise ValueError("initNeighbourSearch must be called first")
+            if self._domain is None:
+                raise ValueError("setSpatialDomain must be called before particles, walls or "
+                                 "interactions are created")
+            if self._dt is None:
+                raise ValueError("setTimeStepSize must be called before particles, walls or "
+                                 "interactions are created")
+            self._sim = Simulation(self._domain, self._grid, self._verlet, self._dt,
+                                   self._particle_type)
+
+    def _flush(self):
+        ps = self._pending
+        self._pending = []
+        rot = self._sim.rotational
+        self._sim.add_particles(
+            pos=np.array([p.getPosn().toTuple() for p in ps]),
+            rad=np.array([p.getRadius() for p in ps]),
+            mass=np.array([p.getMass() for p in ps]),
+            ids=np.array([p.getId() for p in ps], dtype=np.int64),
+            tags=np.array([p.getTag() for p in ps], dtype=np.int64),
+            vel=np.array([p.getVelocity().toTuple() for p in ps]),
+            angvel=np.array([p._angvel.toTuple() for p in ps]) if rot else None)
+
+    @property
+    def simulation(self) -> Simulation:
+        """The engine simulation behind this LsmMpi (dembatch extension)."""
+        return self._engine()
+
+    # ----------------------------------------------------------- particles
+    def createParticle(self, particle):
+        if not isinstance(particle, _Sphere):
+            raise ValueError(f"createParticle needs an NRotSphere or RotSphere, got "
+                             f"{type(particle).__name__}")
+        if isinstance(particle, RotSphere) and self._particle_type == "NRotSphere":
+            raise ValueError("createParticle: a RotSphere in a simulation initialised with "
+                             "particleType='NRotSphere'")
+        self._ensure_sim()
+        self._pending.append(particle)
+
+    def createParticles(self, particles):
+        for p in particles:
+            self.createParticle(p)
+
+    def getNumParticles(self):
+        sim = self._engine()
+        return int(sim.inner_mask().sum())
+
+    def getParticleList(self):
+        """Copies of the particles inside the domain, in id order (ESyS: grid-cell order)."""
+        sim = self._engine()
+        if not sim.started:
+            sim.start()
+        p = sim.particles
+        sel = np.flatnonzero(sim.inner_mask())
+        sel = sel[np.argsort(p.id[sel], kind="stable")]
+        cls = RotSphere if sim.rotational else NRotSphere
+        out = []
+        for k in sel:
+            s = cls(int(p.id[k]), Vec3(*p.pos[k]), float(p.rad[k]), float(p.mass[k]),
+                    int(p.tag[k]))
+            s._vel = Vec3(*p.vel[k])
+            s._init = Vec3(*p.pos0[k])
+            s._force = Vec3(*p.force[k])
+            if sim.rotational:
+                s._angvel = Vec3(*p.angvel[k])
+                s._quat = tuple(float(c) for c in p.quat[k])
+            out.append(s)
+        return out
+
+    def getParticlePosn(self, id):
+        sim = self._engine()
+        k = np.flatnonzero(sim.particles.id == id)
+        if not k.size:
+            raise ValueError(f"getParticlePosn: no particle with id {id}")
+        return Vec3(*sim.particles.pos[k[0]])
+
+    def setParticleDensity(self, tag, mask, Density):
+        self._engine().set_density(int(tag), int(mask), float(Density))
+
+    # ----------------------------------------------------------- walls & interactions
+    def createWall(self, name, posn, normal):
+        self._engine().add_wall(name, _vec(posn, f"createWall {name!r} posn"),
+                                _vec(normal, f"createWall {name!r} normal"))
+
+    def createInteractionGroup(self, prms):
+        if not isinstance(prms, _PAIR_PRMS):
+            raise unsupported(f"createInteractionGroup({type(prms).__name__})")
+        self._engine().add_interaction(prms)
+
+    def moveWallBy(self, name, move):
+        self._engine().move_wall_by(name, _vec(move, "moveWallBy displacement"))
+
+    def applyForceToWall(self, interactionName, force):
+        self._engine().apply_force_to_wall(interactionName, _vec(force, "applyForceToWall force"))
+
+    def getWallPosition(self, name):
+        return Vec3(*self._engine().wall(name).origin)
+
+    def getWallForce(self, name):
+        return Vec3(*self._engine().wall(name).force)
+
+    # ----------------------------------------------------------- running
+    def addPreTimeStepRunnable(self, runnable):
+        if not callable(getattr(runnable, "run", None)):
+            raise ValueError("addPreTimeStepRunnable needs an object with a run() method")
+        self._engine().pre_step.append(runnable)
+
+    def addPostTimeStepRunnable(self, runnable):
+        if not callable(getattr(runnable, "run", None)):
+            raise ValueError("addPostTimeStepRunnable needs an object with a run() method")
+        self._engine().post_step.append(runnable)
+
+    def createCheckPointer(self, prms):
+        if not isinstance(prms, CheckPointPrms):
+            raise ValueError(f"createCheckPointer needs CheckPointPrms, got {type(prms).__name__}")
+        self._engine().savers.append(TextSnapshotter(prms, self.getNumTimeSteps))
+
+    def runTimeStep(self):
+        self._engine().step_once()
+
+    def run(self):
+        sim = self._engine()
+        while sim.step < self._num_steps:
+            sim.step_once()
+
+    def exit(self):
+        pass
+
+    def __getattr__(self, name):
+        if name.startswith("_"):
+            raise AttributeError(name)
+        raise unsupported(f"LsmMpi.{name}")
+
+
+# ESyS names that exist in esys.lsm but that dembatch does not implement yet: using one fails
+# with a one-line UnsupportedEsysCall naming it.
+UNSUPPORTED_NAMES = (
+    "NRotBondPrms", "RotBondPrms", "BrittleBeamPrms", "RotThermBondPrms", "CappedNRotBondPrms",
+    "NRotElasticTriMeshPrms", "NRotBondedTriMeshPrms", "NRotElasticMesh2DPrms",
+    "ParticleScalarFieldSaverPrms", "ParticleVectorFieldSaverPrms",
+    "InteractionScalarFieldSaverPrms", "InteractionVectorFieldSaverPrms",
+    "WallVectorFieldSaverPrms", "WallScalarFieldSaverPrms", "TriangleScalarFieldSaverPrms",
+    "RestartCheckPointPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
+    "HertzianViscoElasticPrms", "LinearDashpotPrms", "LocalDampingPrms", "ABCDampingPrms",
+    "RotLocalDampingPrms", "BuoyancyPrms", "ViscWallPrms", "SoftBondedWallPrms",
+    "TaggedElasticWallPrms", "RotThermElasticPrms", "RotThermFrictionPrms", "SphereBodyPrms",
+    "ElasticSphereBodyPrms", "MeshTagPrms",
+)
+
+
+def _make_unsupported(name: str):
+    def stub(*args, **kwargs):
+        raise unsupported(f"esys.lsm.{name}")
+    stub.__name__ = name
+    stub.__doc__ = f"Not supported by dembatch: calling {name} raises UnsupportedEsysCall."
+    return stub
+
+
+_unsupported = {n: _make_unsupported(n) for n in UNSUPPORTED_NAMES}
+globals().update(_unsupported)
+
+__all__ = [
+    "LsmMpi", "NRotSphere", "RotSphere", "SimpleSphere", "Runnable", "CheckPointPrms",
+    "NRotElasticPrms", "NRotFrictionPrms", "RotElasticPrms", "FrictionPrms", "RotFrictionPrms",
+    "GravityPrms", "LinDampingPrms", "RotDampingPrms", "NRotElasticWallPrms",
+    "NRotBondedWallPrms", "Vec3", "BoundingBox", "UnsupportedEsysCall", *UNSUPPORTED_NAMES,
+]

@@ -1,0 +1,104 @@
+"""ESyS's CheckPointer snapshots (createCheckPointer(CheckPointPrms(...))) in its text format.
+
+At each save step t two files are written: ``<prefix>_t=<t>_0.txt`` (header, 6 significant
+digits) and ``<prefix>_t=<t>_1.txt`` (data, 9 significant digits): the particle count, one line
+per particle (NRotSphere: 22 fields, RotSphere: 29 — seed tutorial section 2.2.2), the number of
+bonded interaction groups, and ``TMIG 0``. Steps: begin <= t <= end with (t - begin) % incr == 0,
+and t == end.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from engine import __version__
+
+VERSION_LINE = f"ESyS-Particle_2.3.5_compatible_dembatch-{__version__} 0"
+
+
+def _check_step(name: str, v) -> int:
+    if not isinstance(v, (int, np.integer)) or isinstance(v, bool) or v < 0:
+        raise ValueError(f"CheckPointPrms: {name} must be an integer >= 0, got {v!r}")
+    return int(v)
+
+
+@dataclass(frozen=True)
+class CheckPointPrms:
+    """ESyS CheckPointPrms(fileNamePrefix, beginTimeStep, endTimeStep, timeStepIncr)."""
+
+    fileNamePrefix: str
+    beginTimeStep: int
+    endTimeStep: int
+    timeStepIncr: int
+
+    def __post_init__(self):
+        if not isinstance(self.fileNamePrefix, str) or not self.fileNamePrefix:
+            raise ValueError(f"CheckPointPrms: fileNamePrefix must be a non-empty string, "
+                             f"got {self.fileNamePrefix!r}")
+        b = _check_step("beginTimeStep", self.beginTimeStep)
+        e = _check_step("endTimeStep", self.endTimeStep)
+        i = _check_step("timeStepIncr", self.timeStepIncr)
+        if i < 1:
+            raise ValueError("CheckPointPrms: timeStepIncr must be >= 1, got 0")
+        if e < b:
+            raise ValueError(f"CheckPointPrms: endTimeStep ({e}) must be >= beginTimeStep ({b})")
+
+    def is_save_step(self, t: int) -> bool:
+        b, e, i = self.beginTimeStep, self.endTimeStep, self.timeStepIncr
+        return (b <= t <= e and (t - b) % i == 0) or t == e
+
+
+def _g(v: float, digits: int) -> str:
+    return "%.*g" % (digits, v)
+
+
+class TextSnapshotter:
+    """A saver (``on_step``) writing ESyS snapshot text files for one CheckPointPrms."""
+
+    def __init__(self, prms: CheckPointPrms, num_steps_fn):
+        self.prms = prms
+        self._num_steps = num_steps_fn
+
+    def on_step(self, sim) -> None:
+        if self.prms.is_save_step(sim.step):
+            write_snapshot(sim, self.prms.fileNamePrefix, sim.step, self._num_steps())
+
+
+def write_snapshot(sim, prefix: str, t: int, num_steps: int) -> None:
+    d = sim.domain
+    header = [
+        "V 3", str(num_steps), _g(sim.dt, 6), str(t), VERSION_LINE,
+        "BoundingBox " + " ".join(_g(v, 6) for v in (*d.lo, *d.hi)),
+        "PeriodicBoundaries %d 0 0" % int(d.periodic_x),
+        "Dimension " + ("2D" if d.two_d else "3D"),
+        f"{os.path.basename(prefix)}_t={t}_1.txt",
+    ]
+    _atomic_write(f"{prefix}_t={t}_0.txt", "\n".join(header))
+    p = sim.particles
+    sel = np.flatnonzero(sim.inner_mask())
+    sel = sel[np.argsort(p.id[sel], kind="stable")]
+    lines = [str(sel.shape[0])]
+    for k in sel:
+        f = [_g(v, 9) for v in p.pos[k]]
+        f += [_g(p.rad[k], 9), str(int(p.id[k])), str(int(p.tag[k])), _g(p.mass[k], 9)]
+        f += [_g(v, 9) for v in p.pos0[k] - p.circ_shift[k]]
+        f += [_g(v, 9) for v in p.pos_rebuild[k]]
+        f += [_g(v, 9) for v in p.vel[k]]
+        f += [_g(v, 9) for v in p.force[k]]
+        f += [_g(v, 9) for v in p.circ_shift[k]]
+        if sim.rotational:
+            f += [_g(v, 9) for v in p.quat[k]]
+            f += [_g(v, 9) for v in p.angvel[k]]
+        lines.append(" ".join(f))
+    lines.append("0")
+    lines.append("TMIG 0")
+    _atomic_write(f"{prefix}_t={t}_1.txt", "\n".join(lines) + "\n")
+
+
+def _atomic_write(path: str, text: str) -> None:
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write(text)
+    os.replace(tmp, path)

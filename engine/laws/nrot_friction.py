@@ -1,0 +1,106 @@
+"""NRotFriction: elastic repulsion plus a Coulomb-limited shear spring (ESyS NRotFrictionPrms).
+
+While d < r1 + r2 (n = (x1 - x2)/d, f = (r1 + r2)/2 in 3D and 1 in 2D when scaling, else 1):
+    F_n = normalK f (r1 + r2 - d) n                          (on particle 1)
+    ds  = (v2 - v1) dt, minus its component along n
+    F_s = F_s + shearK f ds;  if |F_s| > dynamicMu |F_n|: F_s = F_s dynamicMu |F_n| / |F_s|
+    particle 1 gets F_n + F_s, particle 2 gets -(F_n + F_s)
+Out of contact the shear spring F_s is reset to zero. History: F_s (3 values per pair).
+Units: normalK, shearK force / length; dynamicMu dimensionless. ``scaling`` defaults to False.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from engine.laws.base import Context, check_bool, check_name, check_nonneg, check_positive
+from engine.neighbours import min_image
+
+
+@njit(cache=True)
+def friction_scale(rsum: float, scaling: bool, two_d: bool) -> float:
+    if scaling and not two_d:
+        return 0.5 * rsum
+    return 1.0
+
+
+@njit(cache=True)
+def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, periodic_x, lx,
+                         dt, shear, force):
+    for q in range(pi.shape[0]):
+        i = pi[q]
+        j = pj[q]
+        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
+        dy = pos[i, 1] - pos[j, 1]
+        dz = pos[i, 2] - pos[j, 2]
+        rsum = rad[i] + rad[j]
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 >= rsum * rsum:
+            shear[q, 0] = 0.0
+            shear[q, 1] = 0.0
+            shear[q, 2] = 0.0
+            continue
+        d = np.sqrt(d2)
+        s = friction_scale(rsum, scaling, two_d)
+        fn_mag = kn * s * (rsum - d)
+        nx = dx / d
+        ny = dy / d
+        nz = dz / d
+        # tangential relative displacement of this step
+        sx = (vel[j, 0] - vel[i, 0]) * dt
+        sy = (vel[j, 1] - vel[i, 1]) * dt
+        sz = (vel[j, 2] - vel[i, 2]) * dt
+        sn = sx * nx + sy * ny + sz * nz
+        sx -= sn * nx
+        sy -= sn * ny
+        sz -= sn * nz
+        fsx = shear[q, 0] + ks * s * sx
+        fsy = shear[q, 1] + ks * s * sy
+        fsz = shear[q, 2] + ks * s * sz
+        fs_mag = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
+        limit = mu * abs(fn_mag)
+        if fs_mag > limit:
+            c = limit / fs_mag
+            fsx *= c
+            fsy *= c
+            fsz *= c
+        shear[q, 0] = fsx
+        shear[q, 1] = fsy
+        shear[q, 2] = fsz
+        fx = fn_mag * nx + fsx
+        fy = fn_mag * ny + fsy
+        fz = fn_mag * nz + fsz
+        force[i, 0] += fx
+        force[i, 1] += fy
+        force[i, 2] += fz
+        force[j, 0] -= fx
+        force[j, 1] -= fy
+        force[j, 2] -= fz
+
+
+@dataclass(frozen=True)
+class NRotFrictionPrms:
+    """ESyS NRotFrictionPrms(name, normalK, dynamicMu, shearK, scaling=False)."""
+
+    name: str
+    normalK: float
+    dynamicMu: float
+    shearK: float
+    scaling: bool = False
+
+    history_width = 3
+
+    def __post_init__(self):
+        law = "NRotFrictionPrms"
+        check_name(law, self.name)
+        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        object.__setattr__(self, "shearK", check_nonneg(law, "shearK", self.shearK))
+        object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "scaling", check_bool(law, "scaling", self.scaling))
+
+    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+        nrot_friction_forces(p.pos, p.vel, p.rad, pi, pj, self.normalK, self.shearK,
+                             self.dynamicMu, self.scaling, ctx.two_d, ctx.periodic_x, ctx.lx,
+                             ctx.dt, hist, p.force)

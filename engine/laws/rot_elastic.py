@@ -1,0 +1,35 @@
+"""RotElastic: elastic repulsion between unbonded rotational spheres (ESyS RotElasticPrms).
+
+A central force, so no torque:
+    F_1 = k_eff (r1 + r2 - d) n while d < r1 + r2,  k_eff = normalK (r1 + r2) / 2 in 3D,
+    normalK in 2D.
+ESyS 2.3.5's workers ignore the ``scaling`` flag of RotElasticPrms and always scale like this; the
+flag is accepted for compatibility and has no effect (as in ESyS).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from engine.laws.base import Context, check_bool, check_name, check_positive
+from engine.laws.nrot_elastic import SCALE_HALF, SCALE_NONE, elastic_pair_forces
+
+
+@dataclass(frozen=True)
+class RotElasticPrms:
+    """ESyS RotElasticPrms(name, normalK, scaling=True)."""
+
+    name: str
+    normalK: float
+    scaling: bool = True
+
+    history_width = 0
+
+    def __post_init__(self):
+        check_name("RotElasticPrms", self.name)
+        object.__setattr__(self, "normalK", check_positive("RotElasticPrms", "normalK", self.normalK))
+        object.__setattr__(self, "scaling", check_bool("RotElasticPrms", "scaling", self.scaling))
+
+    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+        mode = SCALE_NONE if ctx.two_d else SCALE_HALF
+        elastic_pair_forces(p.pos, p.rad, pi, pj, self.normalK, mode, ctx.periodic_x, ctx.lx,
+                            p.force)

@@ -1,0 +1,170 @@
+"""RotFriction: frictional contact between unbonded rotational spheres, with torques.
+
+ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu) and
+RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling).
+
+Stiffnesses (FrictionPrms), G = E / (2 (1 + nu)):
+    3D: kn = pi E (r1 + r2) / 4,  ks = pi G (r1 + r2) / 4        2D: kn = pi E,  ks = pi G
+RotFrictionPrms: kn = normalK (r1 + r2)/4 and ks = shearK (r1 + r2)/4 in 3D when scaling, else as
+given.
+While d < r1 + r2, with D = x1 - x2 and contact point c = x2 + r2/(r1 + r2) D:
+    F_n = kn (r1 + r2 - d) D/d                                   (on particle 1)
+    v_ci = v_i + w_i x (c - x_i);  ds = (v_c2 - v_c1) dt minus its component along D
+    F_s = F_s + ks ds;  mu = staticMu until the contact first slips, dynamicMu after
+    if |F_s| > mu |F_n|: F_s = dynamicMu |F_n| F_s/|F_s|, the contact is slipping
+    particle 1: force F_n + F_s, torque (c - x1) x F_s;  particle 2: the opposite force,
+    torque (c - x2) x (-F_s)
+History per pair: F_s (3 values) and the slipping flag.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from engine.laws.base import Context, check_bool, check_finite, check_name, check_nonneg, check_positive
+from engine.neighbours import min_image
+
+PI = np.pi
+
+
+@njit(cache=True)
+def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_scaled,
+                        mu_dyn, mu_static, periodic_x, lx, dt, hist, force, torque):
+    """kn = kn_coef * (r1 + r2) when radius_scaled, else kn_coef (likewise ks)."""
+    for q in range(pi.shape[0]):
+        i = pi[q]
+        j = pj[q]
+        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
+        dy = pos[i, 1] - pos[j, 1]
+        dz = pos[i, 2] - pos[j, 2]
+        rsum = rad[i] + rad[j]
+        d2 = dx * dx + dy * dy + dz * dz
+        if d2 >= rsum * rsum:
+            for c in range(4):
+                hist[q, c] = 0.0
+            continue
+        d = np.sqrt(d2)
+        kn = kn_coef * rsum if radius_scaled else kn_coef
+        ks = ks_coef * rsum if radius_scaled else ks_coef
+        fn_mag = kn * (rsum - d)
+        nx = dx / d
+        ny = dy / d
+        nz = dz / d
+        # lever arms from each centre to the contact point
+        a1 = -rad[i] / rsum
+        a2 = rad[j] / rsum
+        l1x, l1y, l1z = a1 * dx, a1 * dy, a1 * dz
+        l2x, l2y, l2z = a2 * dx, a2 * dy, a2 * dz
+        v1x = vel[i, 0] + angvel[i, 1] * l1z - angvel[i, 2] * l1y
+        v1y = vel[i, 1] + angvel[i, 2] * l1x - angvel[i, 0] * l1z
+        v1z = vel[i, 2] + angvel[i, 0] * l1y - angvel[i, 1] * l1x
+        v2x = vel[j, 0] + angvel[j, 1] * l2z - angvel[j, 2] * l2y
+        v2y = vel[j, 1] + angvel[j, 2] * l2x - angvel[j, 0] * l2z
+        v2z = vel[j, 2] + angvel[j, 0] * l2y - angvel[j, 1] * l2x
+        sx = (v2x - v1x) * dt
+        sy = (v2y - v1y) * dt
+        sz = (v2z - v1z) * dt
+        sn = sx * nx + sy * ny + sz * nz
+        sx -= sn * nx
+        sy -= sn * ny
+        sz -= sn * nz
+        fsx = hist[q, 0] + ks * sx
+        fsy = hist[q, 1] + ks * sy
+        fsz = hist[q, 2] + ks * sz
+        fs_mag = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
+        slipping = hist[q, 3] != 0.0
+        mu = mu_dyn if slipping else mu_static
+        if fs_mag > mu * fn_mag:
+            c = mu_dyn * fn_mag / fs_mag
+            fsx *= c
+            fsy *= c
+            fsz *= c
+            slipping = True
+        else:
+            slipping = False
+        hist[q, 0] = fsx
+        hist[q, 1] = fsy
+        hist[q, 2] = fsz
+        hist[q, 3] = 1.0 if slipping else 0.0
+        force[i, 0] += fn_mag * nx + fsx
+        force[i, 1] += fn_mag * ny + fsy
+        force[i, 2] += fn_mag * nz + fsz
+        force[j, 0] -= fn_mag * nx + fsx
+        force[j, 1] -= fn_mag * ny + fsy
+        force[j, 2] -= fn_mag * nz + fsz
+        torque[i, 0] += l1y * fsz - l1z * fsy
+        torque[i, 1] += l1z * fsx - l1x * fsz
+        torque[i, 2] += l1x * fsy - l1y * fsx
+        torque[j, 0] -= l2y * fsz - l2z * fsy
+        torque[j, 1] -= l2z * fsx - l2x * fsz
+        torque[j, 2] -= l2x * fsy - l2y * fsx
+
+
+@dataclass(frozen=True)
+class FrictionPrms:
+    """ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu)."""
+
+    name: str
+    youngsModulus: float
+    poissonsRatio: float
+    dynamicMu: float
+    staticMu: float
+
+    history_width = 4
+
+    def __post_init__(self):
+        law = "FrictionPrms"
+        check_name(law, self.name)
+        object.__setattr__(self, "youngsModulus",
+                           check_positive(law, "youngsModulus", self.youngsModulus))
+        nu = check_finite(law, "poissonsRatio", self.poissonsRatio)
+        if not -1.0 < nu < 0.5:
+            raise ValueError(f"{law}: poissonsRatio must be in (-1, 0.5), got {self.poissonsRatio!r}")
+        object.__setattr__(self, "poissonsRatio", float(nu))
+        object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "staticMu", check_nonneg(law, "staticMu", self.staticMu))
+
+    @property
+    def shear_modulus(self) -> float:
+        return self.youngsModulus / (2.0 * (1.0 + self.poissonsRatio))
+
+    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+        if ctx.two_d:
+            kn, ks, scaled = PI * self.youngsModulus, PI * self.shear_modulus, False
+        else:
+            kn, ks, scaled = PI * self.youngsModulus * 0.25, PI * self.shear_modulus * 0.25, True
+        rot_friction_forces(p.pos, p.vel, p.angvel, p.rad, pi, pj, kn, ks, scaled,
+                            self.dynamicMu, self.staticMu, ctx.periodic_x, ctx.lx, ctx.dt, hist,
+                            p.force, p.torque)
+
+
+@dataclass(frozen=True)
+class RotFrictionPrms:
+    """ESyS RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True)."""
+
+    name: str
+    normalK: float
+    dynamicMu: float
+    staticMu: float
+    shearK: float
+    scaling: bool = True
+
+    history_width = 4
+
+    def __post_init__(self):
+        law = "RotFrictionPrms"
+        check_name(law, self.name)
+        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        object.__setattr__(self, "shearK", check_nonneg(law, "shearK", self.shearK))
+        object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "staticMu", check_nonneg(law, "staticMu", self.staticMu))
+        object.__setattr__(self, "scaling", check_bool(law, "scaling", self.scaling))
+
+    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+        scaled = self.scaling and not ctx.two_d
+        f = 0.25 if scaled else 1.0
+        rot_friction_forces(p.pos, p.vel, p.angvel, p.rad, pi, pj, self.normalK * f,
+                            self.shearK * f, scaled, self.dynamicMu, self.staticMu,
+                            ctx.periodic_x, ctx.lx, ctx.dt, hist, p.force, p.torque)

@@ -1,0 +1,279 @@
+"""The Simulation: particles, walls, interaction groups and the time step, in ESyS's order.
+
+One step (``step_once``), as ESyS-Particle 2.3.5 does it:
+  0. before the very first step only: a forced neighbour rebuild, then the savers see step 0;
+  1. the step counter advances; pre-step runnables run (loaders, servos, Python Runnables);
+  2. if any particle moved more than verletDist/2 since the last rebuild: periodic wrap, removal
+     of particles that left the domain, new pair list, histories carried over by particle ids,
+     wall candidates refreshed;
+  3. forces and torques are zeroed, then computed by category — wall groups, body forces, pair
+     laws, damping (LinDamping before RotDamping) — and within a category in the ASCII order of
+     the groups' names (ESyS keeps each category in a name-keyed map);
+  4. integration (integrate.py);
+  5. savers, then post-step runnables.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine.domain import Domain
+from engine.integrate import integrate_rotation, integrate_translation, zero_rows
+from engine.laws.base import Context
+from engine.laws.bonded_wall import BondedWallGroup, NRotBondedWallPrms
+from engine.laws.damping import LinDampingPrms, RotDampingPrms
+from engine.laws.elastic_wall import ElasticWallGroup, NRotElasticWallPrms
+from engine.laws.gravity import GravityPrms
+from engine.laws.nrot_elastic import NRotElasticPrms
+from engine.laws.nrot_friction import NRotFrictionPrms
+from engine.laws.rot_elastic import RotElasticPrms
+from engine.laws.rot_friction import FrictionPrms, RotFrictionPrms
+from engine.neighbours import ID_LIMIT, NeighbourList, remap_rows, wrap_periodic_x
+from engine.particles import PARTICLE_TYPES, Particles
+
+PAIR_LAWS = (NRotElasticPrms, NRotFrictionPrms, RotElasticPrms, FrictionPrms, RotFrictionPrms)
+ROTATIONAL_ONLY = (RotElasticPrms, FrictionPrms, RotFrictionPrms, RotDampingPrms)
+BODY_LAWS = (GravityPrms,)
+DAMPING_LAWS = (LinDampingPrms, RotDampingPrms)
+WALL_LAWS = (NRotElasticWallPrms, NRotBondedWallPrms)
+
+
+class PairGroup:
+    """A pair law acting on the shared Verlet list, with its per-pair history rows."""
+
+    def __init__(self, prms):
+        self.prms = prms
+        self.name = prms.name
+        self.history = np.zeros((0, prms.history_width))
+
+    def remap(self, old_keys, new_keys) -> None:
+        new = np.zeros((new_keys.shape[0], self.history.shape[1]))
+        if self.history.shape[1] and old_keys.shape[0]:
+            remap_rows(old_keys, self.history, new_keys, new)
+        self.history = new
+
+
+class Simulation:
+    """A DEM simulation in one process (ESyS LsmMpi's engine side)."""
+
+    def __init__(self, domain: Domain, grid_spacing: float, verlet_dist: float, dt: float,
+                 particle_type: str = "NRotSphere"):
+        if particle_type not in PARTICLE_TYPES:
+            raise ValueError(f"particleType must be one of {', '.join(PARTICLE_TYPES)}, "
+                             f"got {particle_type!r}")
+        if not isinstance(dt, (int, float)) or not dt > 0:
+            raise ValueError(f"time step size dt must be > 0, got {dt!r}")
+        self.domain = domain
+        self.particle_type = particle_type
+        self.rotational = particle_type == "RotSphere"
+        self.dt = float(dt)
+        self.particles = Particles()
+        self.neighbours = NeighbourList(grid_spacing, verlet_dist)
+        self.walls: dict[str, object] = {}
+        self.pair_groups: list[PairGroup] = []
+        self.wall_groups: list = []
+        self.body_groups: list = []
+        self.damping_groups: list = []
+        self.pre_step: list = []
+        self.post_step: list = []
+        self.savers: list = []
+        self.step = 0
+        self.n_removed = 0
+        self._needs_rebuild = True
+        self._started = False
+
+    # ---------------------------------------------------------------- building
+    @property
+    def ctx(self) -> Context:
+        return Context(self.dt, self.domain.two_d, self.domain.periodic_x, self.domain.length_x)
+
+    @property
+    def time(self) -> float:
+        return self.step * self.dt
+
+    def set_dt(self, dt: float) -> None:
+        if not isinstance(dt, (int, float)) or not dt > 0:
+            raise ValueError(f"time step size dt must be > 0, got {dt!r}")
+        self.dt = float(dt)
+
+    def add_particles(self, pos, rad, mass=None, ids=None, tags=None, vel=None, angvel=None,
+                      inertia=None) -> None:
+        """Add particles. mass defaults to r^3 (ESyS's SimpleSphere); inertia to 0.4 m r^2."""
+        pos = np.atleast_2d(np.asarray(pos, dtype=np.float64))
+        m = pos.shape[0]
+        if pos.shape[1] != 3 or not np.all(np.isfinite(pos)):
+            raise ValueError("particle positions must be finite (x, y, z) triples")
+        rad = np.broadcast_to(np.asarray(rad, dtype=np.float64), (m,))
+        if ids is None:
+            start = int(self.particles.id.max()) + 1 if self.particles.n else 0
+            ids = np.arange(start, start + m)
+        ids = np.asarray(ids, dtype=np.int64)
+        if np.any((ids < 0) | (ids >= ID_LIMIT)):
+            raise ValueError(f"particle id must be in [0, {ID_LIMIT}), got {int(ids.min())}")
+        inside = self.domain.contains(pos)
+        if not inside.all():
+            k = int(np.argmin(inside))
+            raise ValueError(f"particle {int(ids[k])} at {pos[k].tolist()} is outside the spatial "
+                             f"domain {self.domain.lo} .. {self.domain.hi}")
+        if mass is None:
+            mass = rad ** 3
+        self.particles.append(ids, pos, rad, mass, tag=tags, vel=vel, angvel=angvel,
+                              inertia=inertia)
+        self._needs_rebuild = True
+
+    def add_wall(self, name: str, origin, normal):
+        from engine.walls import Wall
+        if name in self.walls:
+            raise ValueError(f"a wall named {name!r} already exists")
+        w = Wall(name, origin, normal)
+        self.walls[name] = w
+        return w
+
+    def wall(self, name: str):
+        try:
+            return self.walls[name]
+        except KeyError:
+            raise ValueError(f"no wall named {name!r} (walls: {', '.join(self.walls) or 'none'})") \
+                from None
+
+    def _group_names(self):
+        for g in self.pair_groups + self.wall_groups + self.body_groups + self.damping_groups:
+            yield g.name
+
+    def wall_group(self, name: str):
+        for g in self.wall_groups:
+            if g.name == name:
+                return g
+        raise ValueError(f"no wall interaction group named {name!r} (wall groups: "
+                         f"{', '.join(g.name for g in self.wall_groups) or 'none'})")
+
+    def add_interaction(self, prms):
+        """Create an interaction group from a *Prms record; returns the group."""
+        if prms.name in set(self._group_names()):
+            raise ValueError(f"an interaction group named {prms.name!r} already exists")
+        if isinstance(prms, ROTATIONAL_ONLY) and not self.rotational:
+            raise ValueError(f"{type(prms).__name__} needs particleType='RotSphere', "
+                             f"this simulation has {self.particle_type!r}")
+        if isinstance(prms, PAIR_LAWS):
+            g = PairGroup(prms)
+            g.history = np.zeros((self.neighbours.n_pairs, prms.history_width))
+            self.pair_groups.append(g)
+        elif isinstance(prms, NRotElasticWallPrms):
+            g = ElasticWallGroup(prms, self.wall(prms.wallName))
+            g.refresh(self.particles, self.neighbours.grid_spacing)
+            self.wall_groups.append(g)
+        elif isinstance(prms, NRotBondedWallPrms):
+            g = BondedWallGroup(prms, self.wall(prms.wallName), self.particles)
+            self.wall_groups.append(g)
+        elif isinstance(prms, BODY_LAWS):
+            g = prms
+            self.body_groups.append(g)
+        elif isinstance(prms, DAMPING_LAWS):
+            for other in self.damping_groups:
+                if type(other) is type(prms):
+                    raise ValueError(f"only one {type(prms).__name__} group is allowed (ESyS "
+                                     f"would silently ignore {prms.name!r}); "
+                                     f"{other.name!r} exists")
+            g = prms
+            self.damping_groups.append(g)
+            self.damping_groups.sort(key=lambda d: 0 if isinstance(d, LinDampingPrms) else 1)
+        else:
+            raise ValueError(f"unsupported interaction parameters {type(prms).__name__}")
+        for groups in (self.pair_groups, self.wall_groups, self.body_groups):
+            groups.sort(key=lambda grp: grp.name)
+        return g
+
+    def set_density(self, tag: int, mask: int, density: float) -> int:
+        return self.particles.set_density(tag, mask, density, self.domain.two_d)
+
+    # ---------------------------------------------------------------- walls
+    def move_wall_by(self, name: str, d) -> None:
+        w = self.wall(name)
+        d = np.asarray(d, dtype=np.float64).reshape(3)
+        w.move_by(d)
+        w.velocity = d / self.dt
+
+    def apply_force_to_wall(self, group_name: str, force) -> None:
+        """ESyS applyForceToWall: servo the group's wall so the particles push back ``force``."""
+        g = self.wall_group(group_name)
+        if self._needs_rebuild:
+            self._rebuild()
+        before = g.wall.origin.copy()
+        g.servo(self.particles, np.asarray(force, np.float64).reshape(3), self.ctx)
+        g.wall.velocity = (g.wall.origin - before) / self.dt
+
+    # ---------------------------------------------------------------- stepping
+    def _rebuild(self) -> None:
+        p = self.particles
+        d = self.domain
+        if d.periodic_x:
+            wrap_periodic_x(p.pos, p.pos0, p.circ_shift, d.lo[0], d.length_x)
+        old_keys = self.neighbours.keys
+        inside = d.kept(p.pos, self.neighbours.grid_spacing)
+        if not inside.all():
+            self.n_removed += int((~inside).sum())
+            p.keep(inside)
+        self.neighbours.build(p.pos, p.rad, p.id, d)
+        for g in self.pair_groups:
+            g.remap(old_keys, self.neighbours.keys)
+        for g in self.wall_groups:
+            g.refresh(p, self.neighbours.grid_spacing)
+        p.pos_rebuild[:] = p.pos
+        self._needs_rebuild = False
+
+    def compute_forces(self) -> None:
+        p = self.particles
+        ctx = self.ctx
+        zero_rows(p.force)
+        if self.rotational:
+            zero_rows(p.torque)
+        for g in self.wall_groups:
+            g.wall.force[:] = 0.0
+        for g in self.wall_groups:
+            g.apply(p, ctx)
+        for g in self.body_groups:
+            g.apply(p, ctx)
+        nb = self.neighbours
+        for g in self.pair_groups:
+            g.prms.apply(p, nb.pair_i, nb.pair_j, g.history, ctx)
+        for g in self.damping_groups:
+            g.apply(p, ctx)
+
+    @property
+    def started(self) -> bool:
+        return self._started
+
+    def start(self) -> None:
+        """What ESyS does on the first call of runOneStep: a forced rebuild, then step-0 saves."""
+        if self._started:
+            return
+        self._rebuild()
+        self._started = True
+        for s in self.savers:
+            s.on_step(self)
+
+    def inner_mask(self) -> np.ndarray:
+        """Particles inside the grid-aligned domain: those ESyS reports and snapshots."""
+        return self.domain.inner(self.particles.pos, self.neighbours.grid_spacing)
+
+    def step_once(self) -> None:
+        if not self._started:
+            self.start()
+        self.step += 1
+        for r in self.pre_step:
+            r.run()
+        p = self.particles
+        if self._needs_rebuild or self.neighbours.needs_rebuild(p.pos, p.pos_rebuild):
+            self._rebuild()
+        self.compute_forces()
+        if self.rotational:
+            integrate_rotation(p.quat, p.angvel, p.torque, p.inv_inertia, self.dt,
+                               self.domain.two_d)
+        integrate_translation(p.pos, p.vel, p.force, p.inv_mass, self.dt, self.domain.two_d)
+        for s in self.savers:
+            s.on_step(self)
+        for r in self.post_step:
+            r.run()
+
+    def run(self, n_steps: int) -> None:
+        for _ in range(int(n_steps)):
+            self.step_once()
