@@ -2,7 +2,8 @@
 
 Translation:  v <- v + dt F / m;  x <- x + dt v
 Rotation:     w <- w + dt M / I;  q <- q + (dt / 2) (0, w) q, then q is normalised
-In 2D (force2dComputations) F_z, M_x and M_y are zeroed first.
+In 2D (force2dComputations) F_z, M_x and M_y are zeroed first. A non-dynamic particle keeps its
+position and velocity; a non-rotating one keeps its orientation and has zero angular velocity.
 """
 from __future__ import annotations
 
@@ -11,10 +12,12 @@ from numba import njit
 
 
 @njit(cache=True)
-def integrate_translation(pos, vel, force, inv_mass, dt, two_d):
+def integrate_translation(pos, vel, force, inv_mass, dynamic, dt, two_d):
     for p in range(pos.shape[0]):
         if two_d:
             force[p, 2] = 0.0
+        if not dynamic[p]:
+            continue
         im = inv_mass[p] * dt
         for a in range(3):
             vel[p, a] += force[p, a] * im
@@ -22,11 +25,16 @@ def integrate_translation(pos, vel, force, inv_mass, dt, two_d):
 
 
 @njit(cache=True)
-def integrate_rotation(quat, angvel, torque, inv_inertia, dt, two_d):
+def integrate_rotation(quat, angvel, torque, inv_inertia, rotates, dt, two_d):
     for p in range(quat.shape[0]):
         if two_d:
             torque[p, 0] = 0.0
             torque[p, 1] = 0.0
+        if not rotates[p]:
+            angvel[p, 0] = 0.0
+            angvel[p, 1] = 0.0
+            angvel[p, 2] = 0.0
+            continue
         ii = inv_inertia[p] * dt
         wx = angvel[p, 0] + torque[p, 0] * ii
         wy = angvel[p, 1] + torque[p, 1] * ii

@@ -29,11 +29,15 @@ class Particles:
       circ_shift     float64 (n,3)  accumulated periodic shift (ESyS "circular shift")
       quat           float64 (n,4)  unit quaternion (w, x, y, z)
       angvel, torque float64 (n,3)
+      dynamic        bool (n,)     False: position and velocity frozen (ESyS setParticleNonDynamic
+                                   / setParticleNonTranslational)
+      rotates        bool (n,)     False: orientation and angular velocity frozen
     """
 
     int_fields = ("id", "tag")
     scalar_fields = ("rad", "mass", "inv_mass", "inertia", "inv_inertia")
     vector_fields = ("pos", "vel", "force", "pos0", "pos_rebuild", "circ_shift", "angvel", "torque")
+    flag_fields = ("dynamic", "rotates")
 
     def __init__(self, n: int = 0):
         for f in self.int_fields:
@@ -42,6 +46,8 @@ class Particles:
             setattr(self, f, np.zeros(n, dtype=np.float64))
         for f in self.vector_fields:
             setattr(self, f, np.zeros((n, 3), dtype=np.float64))
+        for f in self.flag_fields:
+            setattr(self, f, np.ones(n, dtype=np.bool_))
         self.quat = np.zeros((n, 4), dtype=np.float64)
         self.quat[:, 0] = 1.0
 
@@ -50,7 +56,8 @@ class Particles:
         return self.id.shape[0]
 
     def all_fields(self) -> tuple[str, ...]:
-        return self.int_fields + self.scalar_fields + self.vector_fields + ("quat",)
+        return (self.int_fields + self.scalar_fields + self.vector_fields + self.flag_fields
+                + ("quat",))
 
     def append(self, ids, pos, rad, mass, tag=None, vel=None, angvel=None, quat=None,
                inertia=None) -> None:
@@ -87,6 +94,7 @@ class Particles:
             "pos": pos, "vel": vel, "force": np.zeros((m, 3)), "pos0": pos.copy(),
             "pos_rebuild": pos.copy(), "circ_shift": np.zeros((m, 3)), "angvel": angvel,
             "torque": np.zeros((m, 3)), "quat": quat,
+            "dynamic": np.ones(m, np.bool_), "rotates": np.ones(m, np.bool_),
         }
         for f, v in new.items():
             setattr(self, f, np.ascontiguousarray(np.concatenate([getattr(self, f), v])))

@@ -182,6 +182,16 @@ class Simulation:
             groups.sort(key=lambda grp: grp.name)
         return g
 
+    def set_motion(self, tag: int, translate: bool | None = None, rotate: bool | None = None) -> int:
+        """ESyS setParticleNonDynamic / NonTranslational / NonRotational: freeze the particles
+        whose tag equals ``tag`` exactly. Returns how many matched."""
+        sel = self.particles.tag == tag
+        if translate is not None:
+            self.particles.dynamic[sel] = translate
+        if rotate is not None:
+            self.particles.rotates[sel] = rotate
+        return int(sel.sum())
+
     def set_density(self, tag: int, mask: int, density: float) -> int:
         return self.particles.set_density(tag, mask, density, self.domain.two_d)
 
@@ -266,9 +276,10 @@ class Simulation:
             self._rebuild()
         self.compute_forces()
         if self.rotational:
-            integrate_rotation(p.quat, p.angvel, p.torque, p.inv_inertia, self.dt,
+            integrate_rotation(p.quat, p.angvel, p.torque, p.inv_inertia, p.rotates, self.dt,
                                self.domain.two_d)
-        integrate_translation(p.pos, p.vel, p.force, p.inv_mass, self.dt, self.domain.two_d)
+        integrate_translation(p.pos, p.vel, p.force, p.inv_mass, p.dynamic, self.dt,
+                              self.domain.two_d)
         for s in self.savers:
             s.on_step(self)
         for r in self.post_step:

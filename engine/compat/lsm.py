@@ -29,9 +29,10 @@ def _vec(v, what: str) -> np.ndarray:
 
 
 class _Sphere:
-    """Common part of NRotSphere / RotSphere (and the packers' SimpleSphere)."""
+    """Common part of NRotSphere / RotSphere (and the packers' SimpleSphere). As in ESyS, a
+    sphere made in Python has tag -1 unless given one."""
 
-    def __init__(self, id=0, posn=Vec3(), radius=1.0, mass=None, tag=0):
+    def __init__(self, id=0, posn=Vec3(), radius=1.0, mass=None, tag=-1):
         if not isinstance(id, (int, np.integer)) or isinstance(id, bool) or id < 0:
             raise ValueError(f"{type(self).__name__}: id must be an integer >= 0, got {id!r}")
         if not (isinstance(radius, (int, float, np.floating)) and radius > 0):
@@ -118,7 +119,10 @@ class RotSphere(_Sphere):
 
 
 class SimpleSphere(_Sphere):
-    """A packer's sphere (mass r^3, as ESyS's SimpleSphere conversion gives)."""
+    """A packer's sphere (mass r^3 and tag 0, as ESyS's SimpleSphere conversion gives)."""
+
+    def __init__(self, id=0, posn=Vec3(), radius=1.0, mass=None, tag=0):
+        super().__init__(id, posn, radius, mass, tag)
 
 
 class Runnable:
@@ -308,6 +312,15 @@ class LsmMpi:
 
     def setParticleDensity(self, tag, mask, Density):
         self._engine().set_density(int(tag), int(mask), float(Density))
+
+    def setParticleNonDynamic(self, tag):
+        self._engine().set_motion(int(tag), translate=False, rotate=False)
+
+    def setParticleNonTranslational(self, tag):
+        self._engine().set_motion(int(tag), translate=False)
+
+    def setParticleNonRotational(self, tag):
+        self._engine().set_motion(int(tag), rotate=False)
 
     # ----------------------------------------------------------- walls & interactions
     def createWall(self, name, posn, normal):
