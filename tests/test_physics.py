@@ -147,79 +147,94 @@ def test_collision_duration_matches_linear_spring(two_d, scaling):
 
 
 # --------------------------------------------------------------------------- (4) friction
+def nrot_friction_replica(pos_a, pos_b, vel_a, vel_b, r, kn, ks, mu, s, dt, shear):
+    """ESyS NRotFriction for the pair (i=A, j=B), returns (force on B, new shear spring)."""
+    D = pos_a - pos_b
+    d = np.sqrt(D @ D)
+    if d >= 2 * r:
+        return np.zeros(3), np.zeros(3)
+    n = D / d
+    fn = kn * s * (2 * r - d)
+    ds = (vel_b - vel_a) * dt
+    ds = ds - (ds @ n) * n
+    fs = shear + ks * s * ds
+    mag = np.linalg.norm(fs)
+    if mag > mu * abs(fn):
+        fs = fs * (mu * abs(fn) / mag)
+    return -(fn * n + fs), fs
+
+
 @pytest.mark.parametrize("scaling", [False, True])
 def test_friction_stick_then_slip(scaling):
     """B is pressed onto A (overlap 0.1) and dragged tangentially at constant speed; both are so
     heavy that their velocities do not change. The shear force must grow by ks_eff |v| dt per step
-    (stick) and then stay at mu |Fn| (slip)."""
+    (stick), then stay at mu |Fn| (slip)."""
     dt = 1e-3
     kn, ks, mu = 1000.0, 800.0, 0.4
+    r = 1.5
     v = 1.0
     big = 1e14
     sim = make_sim(dt=dt)
-    sim.add_particles(pos=[[0, 0, 0], [0, 1.9, 0]], rad=[1.0, 1.0], mass=[big, big],
+    sim.add_particles(pos=[[0, 0, 0], [0, 2 * r - 0.1, 0]], rad=[r, r], mass=[big, big],
                       vel=[[0, 0, 0], [v, 0, 0]], ids=[5, 9])
     sim.add_interaction(NRotFrictionPrms("f", normalK=kn, dynamicMu=mu, shearK=ks,
                                          scaling=scaling))
-    s = (1.0 + 1.0) / 2.0 if scaling else 1.0
-    if scaling:  # make the scaled stiffnesses differ from the unscaled ones
-        sim.particles.rad[:] = 1.0
+    s = (r + r) / 2.0 if scaling else 1.0
     a, b = slot(sim, 5), slot(sim, 9)
-    shear_mags, normal_mags, expected_fn = [], [], []
+    shear = np.zeros(3)
+    shear_mags, fn_mags = [], []
     for _ in range(120):
-        pos = sim.particles.pos.copy()
+        p = sim.particles
+        pos, vel = p.pos.copy(), p.vel.copy()
         sim.step_once()
         f = sim.particles.force[b]
-        n = pos[b] - pos[a]
-        d = np.linalg.norm(n)
-        n /= d
-        fn = f @ n
-        ft = f - fn * n
-        normal_mags.append(fn)
-        expected_fn.append(kn * s * (2.0 - d))
-        shear_mags.append(np.linalg.norm(ft))
-        # friction on B opposes B's motion relative to A (+x)
-        assert ft[0] <= 0.0
+        expect, shear = nrot_friction_replica(pos[a], pos[b], vel[a], vel[b], r, kn, ks, mu, s,
+                                              dt, shear)
+        np.testing.assert_allclose(f, expect, rtol=1e-10, atol=1e-10)
+        n = (pos[b] - pos[a]) / np.linalg.norm(pos[b] - pos[a])
+        fn = kn * s * (2 * r - np.linalg.norm(pos[b] - pos[a]))
+        fs = f - fn * n  # shear part of the force on B
+        assert fs[0] < 0.0  # it opposes B's motion relative to A (+x)
+        shear_mags.append(np.linalg.norm(fs))
+        fn_mags.append(fn)
     shear_mags = np.array(shear_mags)
-    normal_mags = np.array(normal_mags)
-    np.testing.assert_allclose(normal_mags, expected_fn, rtol=1e-9)
-    limit = mu * normal_mags
+    limit = mu * np.array(fn_mags)
     stick = shear_mags < limit * (1 - 1e-9)
     n_stick = int(np.argmin(stick))  # first slipping step
-    assert n_stick > 10 and not stick[n_stick:].any(), "stick phase, then slip for good"
-    # stick: linear growth ks_eff * v * dt per step (the tangent turns a little as B slides,
-    # hence the 1% tolerance)
+    assert n_stick > 10 and not stick[n_stick:].any(), "a stick phase, then slip for good"
+    # stick: linear growth by ks_eff v dt per step (to 1e-3: the tangent turns a little)
     inc = ks * s * v * dt
-    np.testing.assert_allclose(shear_mags[:n_stick], inc * np.arange(1, n_stick + 1), rtol=1e-2)
+    np.testing.assert_allclose(shear_mags[:n_stick], inc * np.arange(1, n_stick + 1), rtol=1e-3)
     # slip: capped at mu |Fn|
     np.testing.assert_allclose(shear_mags[n_stick:], limit[n_stick:], rtol=1e-9)
-    # first slip step is where the linear growth would have crossed the cap
-    assert inc * (n_stick + 1) >= limit[n_stick] * (1 - 1e-2)
+    # the first slipping step is where linear growth crosses the cap
+    assert inc * n_stick < limit[n_stick - 1] * (1 + 1e-3)
+    assert inc * (n_stick + 1) > limit[n_stick] * (1 - 1e-3)
 
 
 def test_friction_shear_resets_when_contact_breaks():
-    sim = make_sim(dt=1e-3)
+    dt = 1e-3
+    kn = ks = 1000.0
     big = 1e14
+    sim = make_sim(dt=dt)
     sim.add_particles(pos=[[0, 0, 0], [0, 1.99, 0]], rad=[1.0, 1.0], mass=[big, big],
                       vel=[[0, 0, 0], [0.5, 0.5, 0]])
-    sim.add_interaction(NRotFrictionPrms("f", normalK=1000.0, dynamicMu=10.0, shearK=1000.0))
+    sim.add_interaction(NRotFrictionPrms("f", normalK=kn, dynamicMu=10.0, shearK=ks))
     sim.run(5)
-    assert np.linalg.norm(sim.particles.force[1]) > 0
-    sim.run(30)  # now separated (B moved 0.015 up), still in the Verlet list
+    hist = sim.pair_groups[0].history
+    assert np.linalg.norm(hist) == pytest.approx(5 * ks * 0.5 * dt, rel=1e-2)
+    sim.run(30)  # separated now (B moved 0.0175 up), but still in the Verlet list
     assert overlap(sim) < 0 and sim.neighbours.n_pairs == 1
     np.testing.assert_array_equal(sim.particles.force, 0.0)
     np.testing.assert_array_equal(sim.pair_groups[0].history, 0.0)
-    # coming back into contact starts a fresh spring: the first shear increment only
+    # coming back into contact starts a fresh spring: one increment only
     sim.particles.vel[1] = [0.5, -0.5, 0.0]
-    sim.particles.mass[:] = big
-    seen = False
     for _ in range(60):
         sim.step_once()
-        if overlap(sim) > 0 and not seen:
-            seen = True
-            sim.step_once()
+        if np.any(sim.particles.force[1] != 0):
             break
-    assert seen
+    shear = np.linalg.norm(sim.pair_groups[0].history)
+    assert 0 < shear == pytest.approx(ks * 0.5 * dt, rel=2e-2)
 
 
 # --------------------------------------------------------------------------- (5) rotation
@@ -242,6 +257,7 @@ def test_rot_friction_spins_and_conserves_momenta():
     L0 = ang_mom().copy()
     contact_steps = 0
     for _ in range(3000):
+        before = p.pos.copy()
         sim.step_once()
         np.testing.assert_allclose(momentum(sim), P0, rtol=0, atol=1e-12 * np.abs(P0).max())
         np.testing.assert_allclose(ang_mom(), L0, rtol=0, atol=1e-11 * np.abs(L0).max())
@@ -252,7 +268,7 @@ def test_rot_friction_spins_and_conserves_momenta():
             # signs at the same point, so both spheres get the SAME torque (n x F_s r)
             np.testing.assert_allclose(t[0], t[1], rtol=1e-12, atol=1e-14)
             # torque is perpendicular to the centre line
-            n = p.pos[0] - p.pos[1]
+            n = before[0] - before[1]
             assert abs(t[0] @ n) <= 1e-9 * np.linalg.norm(t[0]) * np.linalg.norm(n) + 1e-15
     assert contact_steps > 20
     # both spheres spin about -z (B slides in +x over A; A's top is dragged +x)
@@ -385,16 +401,16 @@ def test_ball_bounces_on_elastic_wall():
 
 
 def test_ball_dropped_with_gravity_rebounds():
-    dt = 2e-4
+    dt = 1e-4
     sim = make_sim(dt=dt)
     sim.add_wall("floor", (0, 0, 0), (0, 1, 0))
     sim.add_particles(pos=[[0.0, 1.4, 0.0]], rad=[1.0], mass=[1.0])
     sim.add_interaction(GravityPrms("g", (0, -9.81, 0)))
-    sim.add_interaction(NRotElasticWallPrms("w", "floor", 1e5))
+    sim.add_interaction(NRotElasticWallPrms("w", "floor", 1e4))
     max_wall_force = 0.0
     vy_min = 0.0
     rebounded = False
-    for _ in range(5000):
+    for _ in range(6000):
         sim.step_once()
         max_wall_force = max(max_wall_force, sim.walls["floor"].force[1])
         vy = sim.particles.vel[0, 1]
@@ -491,7 +507,7 @@ def test_two_d_stays_in_plane():
 
 def test_two_d_rot_friction_torque_only_about_z():
     sim = make_sim(dt=1e-3, two_d=True, particle_type="RotSphere")
-    sim.add_particles(pos=[[0, 0, 0], [-0.5, 1.95, 0]], rad=[1.0, 1.0],
+    sim.add_particles(pos=[[0, 0, 0], [-0.5, 1.9, 0]], rad=[1.0, 1.0],
                       vel=[[0, 0, 0], [1.0, -0.1, 0]])
     sim.add_interaction(FrictionPrms("fr", 1000.0, 0.3, 0.5, 0.5))
     sim.run(100)

@@ -1,0 +1,72 @@
+"""Trajectories agree with ESyS-Particle 2.3.5 itself.
+
+tests/data/esys/<case>/ holds a small ESyS script (two-particle collisions, bouncing balls,
+damping, friction, 2D, a servo wall) and what ESyS printed when we ran it (Debian's
+esys-particle, `mpirun -np 2 esysparticle script.py`), every 10th step kept, 17 significant
+digits. Here the same script runs through dembatch's ESyS compatibility layer; ESyS is not needed.
+The tutorial's own bingle_output.py and gravity_output.py (in ../shared/reference when present)
+must print exactly what ESyS printed.
+"""
+from __future__ import annotations
+
+import contextlib
+import gzip
+import io
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from engine.compat.script import run_script
+
+DATA = Path(__file__).parent / "data" / "esys"
+CASES = sorted(p.name for p in DATA.iterdir() if (p / "script.py").exists())
+TUTORIAL = Path(__file__).resolve().parents[2] / "shared" / "reference" / "esys-tutorial"
+
+
+def _rows(text: str) -> dict[tuple[int, int], np.ndarray]:
+    rows = {}
+    for line in text.splitlines():
+        parts = line.split()
+        if not parts or not parts[0].lstrip("-").isdigit():
+            continue
+        vals = [float(v) for v in parts]
+        rows[(int(vals[0]), int(vals[1]))] = np.array(vals[2:])
+    return rows
+
+
+def _run(script: Path, cwd: Path) -> str:
+    buf = io.StringIO()
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(buf):
+            run_script(str(script))
+    finally:
+        os.chdir(old)
+    return buf.getvalue()
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_trajectory_matches_esys(case, tmp_path):
+    ref = _rows(gzip.open(DATA / case / "esys_stdout.txt.gz", "rt").read())
+    ours = _rows(_run(DATA / case / "script.py", tmp_path))
+    assert ref, "reference data is empty"
+    keys = sorted(ref)
+    missing = [k for k in keys if k not in ours]
+    assert not missing, f"steps/ids ESyS printed but we did not: {missing[:5]}"
+    a = np.array([ref[k] for k in keys])
+    b = np.array([ours[k] for k in keys])
+    scale = np.maximum(np.abs(a).max(axis=0), 1e-300)
+    err = (np.abs(a - b) / scale).max()
+    # the engines do the same floating-point operations up to summation order
+    assert err < 1e-9, f"{case}: max deviation {err:.3e} of the column scale"
+
+
+@pytest.mark.parametrize("script", ["bingle_output.py", "gravity_output.py"])
+def test_tutorial_output_identical(script, tmp_path):
+    if not (TUTORIAL / script).exists():
+        pytest.skip(f"tutorial script {script} not found beside the checkout")
+    expected = (Path(__file__).parent / "data" / "esys_tutorial" / f"{script}.stdout").read_text()
+    assert _run(TUTORIAL / script, tmp_path) == expected
