@@ -8,6 +8,7 @@ and t == end.
 """
 from __future__ import annotations
 
+import gzip
 import os
 from dataclasses import dataclass
 
@@ -102,3 +103,31 @@ def _atomic_write(path: str, text: str) -> None:
     with open(tmp, "w") as fh:
         fh.write(text)
     os.replace(tmp, path)
+
+
+def read_snapshot(data_path: str) -> dict[str, np.ndarray]:
+    """Read the particles of an ESyS snapshot data file (``<prefix>_t=<t>_<rank>.txt``).
+
+    Returns arrays: pos, rad, id, tag, mass, pos0 (initial position as written), pos_rebuild,
+    vel, force, circ_shift and, for RotSphere files, quat and angvel."""
+    opener = gzip.open if str(data_path).endswith(".gz") else open
+    with opener(data_path, "rt") as fh:
+        lines = fh.read().split("\n")
+    try:
+        n = int(lines[0])
+        rows = np.array([[float(v) for v in lines[1 + k].split()] for k in range(n)])
+    except (ValueError, IndexError) as exc:
+        raise ValueError(f"{data_path}: not an ESyS snapshot data file ({exc})") from None
+    if n == 0:
+        rows = np.zeros((0, 22))
+    if rows.shape[1] not in (22, 29):
+        raise ValueError(f"{data_path}: particle lines have {rows.shape[1]} fields, expected 22 "
+                         f"(NRotSphere) or 29 (RotSphere)")
+    out = {"pos": rows[:, 0:3], "rad": rows[:, 3], "id": rows[:, 4].astype(np.int64),
+           "tag": rows[:, 5].astype(np.int64), "mass": rows[:, 6], "pos0": rows[:, 7:10],
+           "pos_rebuild": rows[:, 10:13], "vel": rows[:, 13:16], "force": rows[:, 16:19],
+           "circ_shift": rows[:, 19:22]}
+    if rows.shape[1] == 29:
+        out["quat"] = rows[:, 22:26]
+        out["angvel"] = rows[:, 26:29]
+    return out
