@@ -81,7 +81,9 @@ def _child(cache_dir: str) -> float:
 
 
 def esys_per_step(n1: int, n2: int) -> dict | None:
-    if not (shutil.which("esysparticle") and shutil.which("mpirun")):
+    # Debian's Open MPI launcher; a pip-installed MPICH `mpirun` may shadow it on PATH
+    mpirun = shutil.which("mpirun.openmpi") or shutil.which("mpirun")
+    if not (shutil.which("esysparticle") and mpirun):
         return None
     script = os.path.join(ROOT, "..", "shared", "reference", "esys-tutorial",
                           "slope_friction_walls.py")
@@ -93,7 +95,7 @@ def esys_per_step(n1: int, n2: int) -> dict | None:
             env = dict(os.environ, NSTEPS=str(n), OMPI_ALLOW_RUN_AS_ROOT="1",
                        OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
             t0 = time.perf_counter()
-            out = subprocess.run(["mpirun", "--allow-run-as-root", "-np", "2", "esysparticle",
+            out = subprocess.run([mpirun, "--allow-run-as-root", "-np", "2", "esysparticle",
                                   os.path.abspath(script)], cwd=tmp, env=env,
                                  capture_output=True, text=True).stdout
             times[n] = time.perf_counter() - t0

@@ -67,6 +67,11 @@ class Simulation:
         self.rotational = particle_type == "RotSphere"
         self.dt = float(dt)
         self.particles = Particles()
+        if domain.periodic_x and grid_spacing > 0:
+            # ESyS makes the periodic length a whole number of cells
+            cells = domain.length_x / grid_spacing
+            if abs(cells - round(cells)) > 1e-6 and cells >= 1:
+                grid_spacing = domain.length_x / np.floor(cells)
         self.neighbours = NeighbourList(grid_spacing, verlet_dist)
         self.walls: dict[str, object] = {}
         self.pair_groups: list[PairGroup] = []

@@ -425,7 +425,50 @@ def test_ball_dropped_with_gravity_rebounds():
     assert sim.particles.vel[0, 1] == pytest.approx(-vy_min, rel=2e-2)
 
 
+def test_elastic_wall_stiffness_2d_is_unscaled():
+    k = 500.0
+    sim = make_sim(dt=1e-3, two_d=True)
+    sim.add_wall("floor", (0, 0, 0), (0, 1, 0))
+    sim.add_particles(pos=[[0.0, 0.9, 0.0]], rad=[1.5], mass=[1.0])
+    sim.add_interaction(NRotElasticWallPrms("w", "floor", k))
+    sim.step_once()
+    assert sim.walls["floor"].force[1] == pytest.approx(k * (1.5 - 0.9), rel=1e-12)
+
+
+def test_elastic_wall_one_sided_and_tilted():
+    """Tilted wall: the force is along the wall normal, k_eff (r - dist) n."""
+    k = 1e3
+    sim = make_sim(dt=1e-3)
+    n = np.array([1.0, 2.0, -2.0]) / 3.0
+    sim.add_wall("w", (1.0, 1.0, 1.0), (1.0, 2.0, -2.0))
+    x = np.array([1.0, 1.0, 1.0]) + 0.7 * n + np.array([2.0, -1.0, 0.0])  # (2,-1,0) is in-plane
+    far = np.array([1.0, 1.0, 1.0]) + 1.2 * n
+    sim.add_particles(pos=[x, far], rad=[1.0, 1.0])
+    sim.add_interaction(NRotElasticWallPrms("wg", "w", k))
+    sim.step_once()
+    f = sim.particles.force
+    np.testing.assert_allclose(f[0], ESYS_WALL_PI * k * 0.3 * n, rtol=1e-9)
+    np.testing.assert_array_equal(f[1], 0.0)  # dist 1.2 > r: no contact
+    np.testing.assert_allclose(sim.walls["w"].force, f[0], rtol=1e-12)
+
+
 # --------------------------------------------------------------------------- (9) bonded wall
+def test_bonded_wall_spring_constant():
+    k = 2e3
+    r = 0.8
+    sim = make_sim(dt=1e-3)
+    sim.add_wall("plate", (0, 0, 0), (0, 1, 0))
+    sim.add_particles(pos=[[0, 1.0, 0]], rad=[r], mass=[1.0], tags=[3])
+    sim.add_interaction(NRotBondedWallPrms("bw", "plate", k, 3))
+    sim.move_wall_by("plate", (0.02, -0.01, 0.0))
+    sim.step_once()
+    # F = -k_b (u_p - u_w), k_b = pi r k (ESyS takes pi = 3.1415926536 for the bond)
+    kb = 3.1415926536 * r * k
+    np.testing.assert_allclose(sim.particles.force[0], [kb * 0.02, -kb * 0.01, 0.0], rtol=1e-12)
+    np.testing.assert_allclose(sim.walls["plate"].force, sim.particles.force[0], rtol=1e-12)
+
+
+
 def test_bonded_particle_follows_wall_loader():
     dt = 1e-3
     sim = make_sim(dt=dt)
@@ -480,6 +523,30 @@ def test_servo_wall_force_reaches_target():
     np.testing.assert_allclose(floor, -target, rtol=0, atol=1.0)
     assert sim.walls["top"].origin[1] < 2.0  # the wall moved down into contact
     assert np.abs(sim.particles.vel).max() < 1e-3
+
+
+def test_servo_wall_loader_ramps_to_target():
+    from engine import ServoWallLoader
+    dt = 1e-3
+    sim = make_sim(dt=dt)
+    sim.add_wall("floor", (0, 0, 0), (0, 1, 0))
+    sim.add_wall("top", (0, 2.0, 0), (0, -1, 0))
+    sim.add_particles(pos=[[0, 1.0, 0]], rad=1.0, mass=1.0)
+    sim.add_interaction(NRotElasticWallPrms("floor_w", "floor", 1e4))
+    sim.add_interaction(NRotElasticWallPrms("top_w", "top", 1e4))
+    sim.add_interaction(LinDampingPrms("damp", viscosity=300.0))
+    target = np.array([0.0, -50.0, 0.0])
+    servo = ServoWallLoader(sim, "top_w", target, start_time=0, ramp_time=100)
+    sim.pre_step.append(servo)
+    forces = []
+    for _ in range(400):
+        sim.step_once()
+        forces.append(sim.walls["top"].force[1])
+    forces = np.array(forces)
+    # ramp: at call nt (from 0) the servo asks for nt/100 of the target, from call 1 on
+    np.testing.assert_allclose(forces[10:100], -50.0 * np.arange(10, 100) / 100.0, rtol=2e-3)
+    np.testing.assert_allclose(forces[100:], -50.0, rtol=2e-3)
+    np.testing.assert_allclose(sim.walls["floor"].force, -target, atol=0.1)
 
 
 # --------------------------------------------------------------------------- (11) 2D

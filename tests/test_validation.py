@@ -293,7 +293,7 @@ def test_rotational_laws_need_rotsphere(prms):
                                         ((-1, -1, -1), (1, 1, -1), "z"),
                                         ((-1, -1, -1), (1, math.inf, 1), "y")])
 def test_domain_bounds(lo, hi, axis):
-    with pytest.raises(ValueError, match=axis):
+    with pytest.raises(ValueError, match=rf"(in|domain) {axis}\b"):
         Domain(lo, hi)
 
 

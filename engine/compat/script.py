@@ -40,7 +40,11 @@ def install_esys_modules() -> dict:
     esys.__path__ = []
     sys.modules["esys"] = esys
     for alias, real in ALIASES.items():
-        mod = __import__(real, fromlist=["*"])
+        # a package-like copy of the real module, so "import esys.lsm.vis" reaches the finder
+        mod = types.ModuleType(alias, __import__(real, fromlist=["*"]).__doc__)
+        mod.__dict__.update({k: v for k, v in sys.modules[real].__dict__.items()
+                             if k not in ("__name__", "__spec__", "__loader__", "__path__")})
+        mod.__path__ = []
         sys.modules[alias] = mod
     esys.lsm = sys.modules["esys.lsm"]
     esys.lsm.util = sys.modules["esys.lsm.util"]

@@ -1,0 +1,102 @@
+"""`dembatch esys`: bundled examples, tutorial scripts, and one-line errors."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+TUTORIAL = Path(__file__).resolve().parents[2] / "shared" / "reference" / "esys-tutorial"
+
+
+def dembatch(*args, cwd, env=None, timeout=600):
+    e = dict(os.environ, **(env or {}))
+    return subprocess.run([sys.executable, "-m", "dembatch.cli", *args], cwd=cwd, env=e,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def test_help(tmp_path):
+    r = dembatch("esys", "--help", cwd=tmp_path)
+    assert r.returncode == 0 and "ESyS-Particle" in r.stdout
+
+
+def test_two_particle_example(tmp_path):
+    r = dembatch("esys", "--example", "two_particles", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    assert len(lines) == 12
+    # the spheres approach, collide and separate again
+    x_first = float(lines[0].split()[1])
+    x_last = float(lines[-1].split()[1])
+    assert x_first == pytest.approx(-3.998) and x_last < -6
+
+
+def test_default_job_writes_snapshots(tmp_path):
+    r = dembatch("esys", cwd=tmp_path, env={"NSTEPS": "400"})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("particles ")
+    assert (tmp_path / "pile_t=400_1.txt").exists()
+    assert (tmp_path / "pile_t=0_0.txt").read_text().startswith("V 3\n400\n")
+
+
+def _script(tmp_path, body: str) -> Path:
+    p = tmp_path / "s.py"
+    p.write_text("from esys.lsm import *\nfrom esys.lsm.util import Vec3, BoundingBox\n" + body)
+    return p
+
+
+def test_unsupported_prms_is_one_line_error(tmp_path):
+    s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
+                          "b = BrittleBeamPrms(name='b', youngsModulus=1.0)\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stderr.strip() == ("error: s.py:4: esys.lsm.BrittleBeamPrms is not supported by "
+                                "dembatch")
+
+
+def test_unsupported_method_is_one_line_error(tmp_path):
+    s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
+                          "sim.createRestartCheckPointer(None)\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stderr.strip().splitlines() == [
+        "error: s.py:4: LsmMpi.createRestartCheckPointer is not supported by dembatch"]
+
+
+def test_unsupported_module_is_one_line_error(tmp_path):
+    s = _script(tmp_path, "from esys.lsm.vis import povray\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stderr.strip() == "error: s.py:3: module esys.lsm.vis is not supported by dembatch"
+
+
+def test_bad_parameter_is_one_line_error(tmp_path):
+    s = _script(tmp_path, "p = NRotElasticPrms(name='e', normalK=-5.0)\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stderr.strip() == "error: s.py:3: NRotElasticPrms: normalK must be > 0, got -5.0"
+
+
+def test_missing_script_is_usage_error(tmp_path):
+    r = dembatch("esys", "nope.py", cwd=tmp_path)
+    assert r.returncode == 2 and "nope.py" in r.stderr
+
+
+def test_esys_package_not_installed():
+    import importlib.util
+    assert importlib.util.find_spec("esys") is None
+
+
+@pytest.mark.parametrize("script", ["slope_fail.py", "slope_friction.py",
+                                    "slope_friction_floor.py", "slope_friction_walls.py"])
+def test_tutorial_scripts_run(script, tmp_path):
+    if not (TUTORIAL / script).exists():
+        pytest.skip(f"{script} not found in {TUTORIAL}")
+    r = dembatch("esys", str(TUTORIAL / script), cwd=tmp_path, env={"NSTEPS": "300"})
+    assert r.returncode == 0, r.stderr
+    n = int(r.stdout.split()[1])
+    assert 4600 < n < 5900  # ESyS packs 5167 particles in this box
+    snap = tmp_path / "slope_data_t=300_1.txt"
+    assert int(snap.read_text().split("\n", 1)[0]) == n
