@@ -10,8 +10,12 @@ given.
 While d < r1 + r2, with D = x1 - x2 and contact point c = x2 + r2/(r1 + r2) D:
     F_n = kn (r1 + r2 - d) D/d                                   (on particle 1)
     v_ci = v_i + w_i x (c - x_i);  ds = (v_c2 - v_c1) dt minus its component along D
-    F_s = F_s + ks ds;  mu = staticMu until the contact first slips, dynamicMu after
-    if |F_s| > mu |F_n|: F_s = dynamicMu |F_n| F_s/|F_s|, the contact is slipping
+    F_s = F_s + ks ds
+    if |F_s| > staticMu |F_n|: F_s = dynamicMu |F_n| F_s/|F_s| (the contact is slipping)
+    Measured on ESyS-Particle 2.3.5 (Debian's build): the slip test always uses staticMu, also
+    right after a slip, although its source suggests dynamicMu while slipping; we follow the
+    binary (tests/data/esys/f_rot_friction_*: agreement to 1e-10 over 4000 steps with repeated
+    slips, against 1e-2 with the source's rule).
     particle 1: force F_n + F_s, torque (c - x1) x F_s;  particle 2: the opposite force,
     torque (c - x2) x (-F_s)
 History per pair: F_s (3 values) and the slipping flag.
@@ -74,9 +78,7 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_
         fsy = hist[q, 1] + ks * sy
         fsz = hist[q, 2] + ks * sz
         fs_mag = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
-        slipping = hist[q, 3] != 0.0
-        mu = mu_dyn if slipping else mu_static
-        if fs_mag > mu * fn_mag:
+        if fs_mag > mu_static * fn_mag:
             c = mu_dyn * fn_mag / fs_mag
             fsx *= c
             fsy *= c
