@@ -73,7 +73,7 @@ def write_snapshot(sim, prefix: str, t: int, num_steps: int) -> None:
         "V 3", str(num_steps), _g(sim.dt, 6), str(t), VERSION_LINE,
         "BoundingBox " + " ".join(_g(v, 6) for v in (*d.lo, *d.hi)),
         "PeriodicBoundaries %d 0 0" % int(d.periodic_x),
-        "Dimension " + ("2D" if d.two_d else "3D"),
+        "Dimension 3D",  # ESyS 2.3.5 writes 3D here also under force2dComputations (measured)
         f"{os.path.basename(prefix)}_t={t}_1.txt",
     ]
     _atomic_write(f"{prefix}_t={t}_0.txt", "\n".join(header))
