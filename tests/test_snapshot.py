@@ -57,3 +57,18 @@ def test_checkpointprms_validates():
     with pytest.raises(ValueError, match="endTimeStep"):
         CheckPointPrms("x", 10, 5, 1)
     assert CheckPointPrms("x", 0, 95, 10).is_save_step(95)
+
+
+def test_particle_list_before_checkpointer_keeps_step_zero(tmp_path):
+    sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1, 1, 1])
+    sim.initNeighbourSearch(particleType="NRotSphere", gridSpacing=2.5, verletDist=0.5)
+    sim.setNumTimeSteps(10)
+    sim.setTimeStepSize(0.001)
+    sim.setSpatialDomain(BoundingBox(Vec3(-20, -20, -20), Vec3(20, 20, 20)))
+    sim.createParticle(NRotSphere(id=0, posn=Vec3(0, 0, 0), radius=1.0, mass=1.0))
+    assert len(sim.getParticleList()) == 1
+    sim.createCheckPointer(CheckPointPrms(fileNamePrefix=str(tmp_path / "c"), beginTimeStep=0,
+                                          endTimeStep=10, timeStepIncr=5))
+    sim.run()
+    assert sorted(p.name for p in tmp_path.glob("c_t=*_1.txt")) == [
+        "c_t=0_1.txt", "c_t=10_1.txt", "c_t=5_1.txt"]

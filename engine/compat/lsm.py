@@ -284,8 +284,6 @@ class LsmMpi:
     def getParticleList(self):
         """Copies of the particles inside the domain, in id order (ESyS: grid-cell order)."""
         sim = self._engine()
-        if not sim.started:
-            sim.start()
         p = sim.particles
         sel = np.flatnonzero(sim.inner_mask())
         sel = sel[np.argsort(p.id[sel], kind="stable")]
