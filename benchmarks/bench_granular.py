@@ -30,8 +30,15 @@ ROOT = os.path.dirname(HERE)
 def build_block(seed: int = 0):
     import numpy as np
 
-    from engine import (Domain, GravityPrms, LinDampingPrms, NRotBondedWallPrms,
-                        NRotElasticWallPrms, NRotFrictionPrms, Simulation)
+    from engine import (
+        Domain,
+        GravityPrms,
+        LinDampingPrms,
+        NRotBondedWallPrms,
+        NRotElasticWallPrms,
+        NRotFrictionPrms,
+        Simulation,
+    )
     from engine.geometry import random_box_pack
 
     pos, rad = random_box_pack((-5, 0, -5), (5, 10, 5), 0.2, 0.5, max_insert_fails=1000, seed=seed)

@@ -3,9 +3,18 @@
 The engine imports neither ``jobs`` nor ``dembatch``.
 """
 from engine.domain import Domain
-from engine.laws import (FrictionPrms, GravityPrms, LinDampingPrms, NRotBondedWallPrms,
-                         NRotElasticPrms, NRotElasticWallPrms, NRotFrictionPrms, RotDampingPrms,
-                         RotElasticPrms, RotFrictionPrms)
+from engine.laws import (
+                         FrictionPrms,
+                         GravityPrms,
+                         LinDampingPrms,
+                         NRotBondedWallPrms,
+                         NRotElasticPrms,
+                         NRotElasticWallPrms,
+                         NRotFrictionPrms,
+                         RotDampingPrms,
+                         RotElasticPrms,
+                         RotFrictionPrms,
+)
 from engine.loaders import ServoWallLoader, WallLoader
 from engine.particles import Particles
 from engine.simulation import Simulation

@@ -30,7 +30,8 @@ class Domain:
         object.__setattr__(self, "hi", hi)
         for k, axis in enumerate("xyz"):
             if not np.isfinite(lo[k]) or not np.isfinite(hi[k]):
-                raise ValueError(f"spatial domain {axis} bounds must be finite, got {lo[k]}, {hi[k]}")
+                raise ValueError(f"spatial domain {axis} bounds must be finite, "
+                                 f"got {lo[k]}, {hi[k]}")
             if hi[k] < lo[k] or (hi[k] == lo[k] and not (self.two_d and k == 2)):
                 raise ValueError(
                     f"spatial domain must have max > min in {axis}, got {lo[k]} .. {hi[k]}"

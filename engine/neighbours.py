@@ -1,4 +1,4 @@
-"""Neighbour search: a cell grid of ``gridSpacing`` plus a Verlet pair list with skin ``verletDist``.
+"""Neighbour search: a cell grid of ``gridSpacing`` and a Verlet pair list with skin ``verletDist``.
 
 A pair (i, j), i < j, enters the list when |x_i - x_j| <= r_i + r_j + verletDist at a rebuild. The
 list is rebuilt only when some particle has moved more than verletDist / 2 since the last rebuild

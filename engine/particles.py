@@ -80,7 +80,8 @@ class Particles:
         tag = np.zeros(m, np.int64) if tag is None else np.broadcast_to(
             np.asarray(tag, dtype=np.int64), (m,)).copy()
         vel = np.zeros((m, 3)) if vel is None else np.asarray(vel, np.float64).reshape(m, 3)
-        angvel = np.zeros((m, 3)) if angvel is None else np.asarray(angvel, np.float64).reshape(m, 3)
+        angvel = (np.zeros((m, 3)) if angvel is None
+                  else np.asarray(angvel, np.float64).reshape(m, 3))
         if quat is None:
             quat = np.zeros((m, 4))
             quat[:, 0] = 1.0

@@ -187,7 +187,8 @@ class Simulation:
             groups.sort(key=lambda grp: grp.name)
         return g
 
-    def set_motion(self, tag: int, translate: bool | None = None, rotate: bool | None = None) -> int:
+    def set_motion(self, tag: int, translate: bool | None = None,
+                   rotate: bool | None = None) -> int:
         """ESyS setParticleNonDynamic / NonTranslational / NonRotational: freeze the particles
         whose tag equals ``tag`` exactly. Returns how many matched."""
         sel = self.particles.tag == tag

@@ -8,8 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
-from engine import (Domain, GravityPrms, LinDampingPrms, NRotBondedWallPrms, NRotFrictionPrms,
-                    Simulation)
+from engine import (
+    Domain,
+    GravityPrms,
+    LinDampingPrms,
+    NRotBondedWallPrms,
+    NRotFrictionPrms,
+    Simulation,
+)
 from engine.compat.snapshot import read_snapshot
 
 DATA = Path(__file__).parent / "data" / "esys_replay"

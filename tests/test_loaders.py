@@ -2,8 +2,15 @@
 ServoWallLoader.py) do through the ESyS API: same wall positions and particles, bit for bit."""
 import numpy as np
 
-from engine import (Domain, LinDampingPrms, NRotBondedWallPrms, NRotFrictionPrms, ServoWallLoader,
-                    Simulation, WallLoader)
+from engine import (
+    Domain,
+    LinDampingPrms,
+    NRotBondedWallPrms,
+    NRotFrictionPrms,
+    ServoWallLoader,
+    Simulation,
+    WallLoader,
+)
 from engine.geometry import random_box_pack
 
 

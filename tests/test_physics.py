@@ -10,9 +10,19 @@ import math
 import numpy as np
 import pytest
 
-from engine import (Domain, FrictionPrms, GravityPrms, LinDampingPrms, NRotBondedWallPrms,
-                    NRotElasticPrms, NRotElasticWallPrms, NRotFrictionPrms, RotDampingPrms,
-                    Simulation, WallLoader)
+from engine import (
+    Domain,
+    FrictionPrms,
+    GravityPrms,
+    LinDampingPrms,
+    NRotBondedWallPrms,
+    NRotElasticPrms,
+    NRotElasticWallPrms,
+    NRotFrictionPrms,
+    RotDampingPrms,
+    Simulation,
+    WallLoader,
+)
 
 ESYS_WALL_PI = 3.141592654  # ESyS's literal pi for the elastic wall stiffness
 
@@ -301,7 +311,7 @@ def test_gravity_free_fall_is_symplectic_euler():
     x = [float(c) for c in x0]
     v = [float(c) for c in v0]
     im = (1.0 / m) * dt
-    for step in range(1, n + 1):
+    for _ in range(1, n + 1):
         sim.step_once()
         for a in range(3):
             v[a] += (m * g[a]) * im

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.compat.lsm import LsmMpi, NRotSphere, NRotElasticPrms
+from engine.compat.lsm import LsmMpi, NRotElasticPrms, NRotSphere
 from engine.compat.snapshot import CheckPointPrms, read_snapshot
 from engine.compat.vec import BoundingBox, Vec3
 

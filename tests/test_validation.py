@@ -5,9 +5,22 @@ import math
 
 import pytest
 
-from engine import (Domain, FrictionPrms, GravityPrms, LinDampingPrms, NRotBondedWallPrms,
-                    NRotElasticPrms, NRotElasticWallPrms, NRotFrictionPrms, RotDampingPrms,
-                    RotElasticPrms, RotFrictionPrms, ServoWallLoader, Simulation, WallLoader)
+from engine import (
+    Domain,
+    FrictionPrms,
+    GravityPrms,
+    LinDampingPrms,
+    NRotBondedWallPrms,
+    NRotElasticPrms,
+    NRotElasticWallPrms,
+    NRotFrictionPrms,
+    RotDampingPrms,
+    RotElasticPrms,
+    RotFrictionPrms,
+    ServoWallLoader,
+    Simulation,
+    WallLoader,
+)
 
 BAD_POSITIVE = [0.0, -1.0, math.nan, math.inf, "1", None, True]
 BAD_NONNEG = [-1e-9, -1.0, math.nan, -math.inf, "0", None, False]

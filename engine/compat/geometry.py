@@ -1,8 +1,6 @@
 """The ``esys.lsm.geometry`` namespace: particle packers."""
 from __future__ import annotations
 
-import numpy as np
-
 from engine.compat import unsupported
 from engine.compat.lsm import SimpleSphere
 from engine.compat.vec import Vec3

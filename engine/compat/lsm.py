@@ -11,9 +11,18 @@ from engine.compat import UnsupportedEsysCall, unsupported
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
 from engine.compat.vec import BoundingBox, Vec3
 from engine.domain import Domain
-from engine.laws import (FrictionPrms, GravityPrms, LinDampingPrms, NRotBondedWallPrms,
-                         NRotElasticPrms, NRotElasticWallPrms, NRotFrictionPrms, RotDampingPrms,
-                         RotElasticPrms, RotFrictionPrms)
+from engine.laws import (
+    FrictionPrms,
+    GravityPrms,
+    LinDampingPrms,
+    NRotBondedWallPrms,
+    NRotElasticPrms,
+    NRotElasticWallPrms,
+    NRotFrictionPrms,
+    RotDampingPrms,
+    RotElasticPrms,
+    RotFrictionPrms,
+)
 from engine.particles import PARTICLE_TYPES
 from engine.simulation import Simulation
 
@@ -210,7 +219,8 @@ class LsmMpi:
     def setSpatialDomain(self, bBox, circDimList=None):
         circ = [False, False, False] if circDimList is None else [bool(c) for c in circDimList]
         if len(circ) != 3:
-            raise ValueError(f"setSpatialDomain: circDimList must have 3 entries, got {circDimList!r}")
+            raise ValueError(f"setSpatialDomain: circDimList must have 3 entries, "
+                             f"got {circDimList!r}")
         if circ[1] or circ[2]:
             raise unsupported("setSpatialDomain with periodic y or z",
                               "only circDimList=[True, False, False] is periodic in dembatch")

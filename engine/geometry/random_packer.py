@@ -422,7 +422,6 @@ def _fit_phase(pos, rad, nxt, head, n, fails, fp, ip, state):
     """Phase 2 (gap filling).  Returns (n, fails, done)."""
     cap = rad.shape[0]
     maxf = ip[_MAXF]
-    per = ip[_PER] != 0
     two_d = ip[_TWOD] != 0
     dim = 2 if two_d else 3
     k = dim + 1

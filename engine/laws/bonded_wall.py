@@ -16,8 +16,12 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_positive
-from engine.laws.elastic_wall import (elastic_wall_forces, elastic_wall_response, wall_candidates,
-                                      wall_stiffness)
+from engine.laws.elastic_wall import (
+    elastic_wall_forces,
+    elastic_wall_response,
+    wall_candidates,
+    wall_stiffness,
+)
 
 BOND_PI = 3.1415926536
 
@@ -82,7 +86,8 @@ class NRotBondedWallPrms:
         check_name(law, self.name)
         check_name(law, self.wallName)
         object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
-        if not isinstance(self.particleTag, (int, np.integer)) or isinstance(self.particleTag, bool):
+        tag = self.particleTag
+        if not isinstance(tag, (int, np.integer)) or isinstance(tag, bool):
             raise ValueError(f"{law}: particleTag must be an integer, got {self.particleTag!r}")
 
 

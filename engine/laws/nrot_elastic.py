@@ -15,7 +15,6 @@ from numba import njit
 from engine.laws.base import Context, check_bool, check_name, check_positive
 from engine.neighbours import min_image
 
-
 #: stiffness scaling modes: k_eff = k, k (r1+r2)/2, k (r1+r2)/4, k / (r1+r2)
 SCALE_NONE, SCALE_HALF, SCALE_QUARTER, SCALE_INVERSE = 0, 1, 2, 3
 
@@ -65,7 +64,8 @@ class NRotElasticPrms:
 
     def __post_init__(self):
         check_name("NRotElasticPrms", self.name)
-        object.__setattr__(self, "normalK", check_positive("NRotElasticPrms", "normalK", self.normalK))
+        law = "NRotElasticPrms"
+        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
         object.__setattr__(self, "scaling", check_bool("NRotElasticPrms", "scaling", self.scaling))
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:

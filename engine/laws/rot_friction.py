@@ -27,7 +27,14 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_bool, check_finite, check_name, check_nonneg, check_positive
+from engine.laws.base import (
+    Context,
+    check_bool,
+    check_finite,
+    check_name,
+    check_nonneg,
+    check_positive,
+)
 from engine.neighbours import min_image
 
 PI = np.pi
@@ -123,7 +130,8 @@ class FrictionPrms:
                            check_positive(law, "youngsModulus", self.youngsModulus))
         nu = check_finite(law, "poissonsRatio", self.poissonsRatio)
         if not -1.0 < nu < 0.5:
-            raise ValueError(f"{law}: poissonsRatio must be in (-1, 0.5), got {self.poissonsRatio!r}")
+            raise ValueError(f"{law}: poissonsRatio must be in (-1, 0.5), "
+                             f"got {self.poissonsRatio!r}")
         object.__setattr__(self, "poissonsRatio", float(nu))
         object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
         object.__setattr__(self, "staticMu", check_nonneg(law, "staticMu", self.staticMu))
