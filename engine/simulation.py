@@ -38,18 +38,30 @@ WALL_LAWS = (NRotElasticWallPrms, NRotBondedWallPrms)
 
 
 class PairGroup:
-    """A pair law acting on the shared Verlet list, with its per-pair history rows."""
+    """A pair law acting on the shared Verlet list, with its per-pair history rows.
+
+    Interaction groups share one protocol: ``name``, ``category`` (the force-order category:
+    "wall", "pair" or "bond"), ``on_rebuild(sim, old_keys)`` after every neighbour rebuild and
+    ``apply(sim)`` in the force pass. A parameter record with a ``make_group(sim)`` method plugs a
+    new kind of group in without touching this file."""
+
+    category = "pair"
 
     def __init__(self, prms):
         self.prms = prms
         self.name = prms.name
         self.history = np.zeros((0, prms.history_width))
 
-    def remap(self, old_keys, new_keys) -> None:
+    def on_rebuild(self, sim, old_keys) -> None:
+        new_keys = sim.neighbours.keys
         new = np.zeros((new_keys.shape[0], self.history.shape[1]))
         if self.history.shape[1] and old_keys.shape[0]:
             remap_rows(old_keys, self.history, new_keys, new)
         self.history = new
+
+    def apply(self, sim) -> None:
+        nb = sim.neighbours
+        self.prms.apply(sim.particles, nb.pair_i, nb.pair_j, self.history, sim.ctx)
 
 
 class Simulation:
@@ -76,6 +88,8 @@ class Simulation:
         self.walls: dict[str, object] = {}
         self.pair_groups: list[PairGroup] = []
         self.wall_groups: list = []
+        self.bond_groups: list = []
+        self.meshes: dict[str, object] = {}
         self.body_groups: list = []
         self.damping_groups: list = []
         self.pre_step: list = []
@@ -141,8 +155,18 @@ class Simulation:
                 from None
 
     def _group_names(self):
-        for g in self.pair_groups + self.wall_groups + self.body_groups + self.damping_groups:
+        for g in (self.pair_groups + self.wall_groups + self.bond_groups + self.body_groups
+                  + self.damping_groups):
             yield g.name
+
+    def group(self, name: str):
+        """The interaction group called ``name``."""
+        for g in (self.pair_groups + self.wall_groups + self.bond_groups + self.body_groups
+                  + self.damping_groups):
+            if g.name == name:
+                return g
+        raise ValueError(f"no interaction group named {name!r} (groups: "
+                         f"{', '.join(self._group_names()) or 'none'})")
 
     def wall_group(self, name: str):
         for g in self.wall_groups:
@@ -164,11 +188,21 @@ class Simulation:
             self.pair_groups.append(g)
         elif isinstance(prms, NRotElasticWallPrms):
             g = ElasticWallGroup(prms, self.wall(prms.wallName))
-            g.refresh(self.particles, self.neighbours.grid_spacing)
+            g.on_rebuild(self, None)
             self.wall_groups.append(g)
         elif isinstance(prms, NRotBondedWallPrms):
             g = BondedWallGroup(prms, self.wall(prms.wallName), self.particles)
+            g.on_rebuild(self, None)
             self.wall_groups.append(g)
+        elif hasattr(prms, "make_group"):
+            g = prms.make_group(self)
+            lists = {"wall": self.wall_groups, "pair": self.pair_groups,
+                     "bond": self.bond_groups}
+            if g.category not in lists:
+                raise ValueError(f"{type(prms).__name__}: unknown group category {g.category!r}")
+            lists[g.category].append(g)
+            if g.category == "wall":
+                g.on_rebuild(self, None)  # as ESyS, wall groups find their candidates at once
         elif isinstance(prms, BODY_LAWS):
             g = prms
             self.body_groups.append(g)
@@ -183,7 +217,7 @@ class Simulation:
             self.damping_groups.sort(key=lambda d: 0 if isinstance(d, LinDampingPrms) else 1)
         else:
             raise ValueError(f"unsupported interaction parameters {type(prms).__name__}")
-        for groups in (self.pair_groups, self.wall_groups, self.body_groups):
+        for groups in (self.pair_groups, self.wall_groups, self.bond_groups, self.body_groups):
             groups.sort(key=lambda grp: grp.name)
         return g
 
@@ -229,10 +263,8 @@ class Simulation:
             self.n_removed += int((~inside).sum())
             p.keep(inside)
         self.neighbours.build(p.pos, p.rad, p.id, d)
-        for g in self.pair_groups:
-            g.remap(old_keys, self.neighbours.keys)
-        for g in self.wall_groups:
-            g.refresh(p, self.neighbours.grid_spacing)
+        for g in self.bond_groups + self.pair_groups + self.wall_groups:
+            g.on_rebuild(self, old_keys)
         p.pos_rebuild[:] = p.pos
         self._needs_rebuild = False
 
@@ -245,12 +277,13 @@ class Simulation:
         for g in self.wall_groups:
             g.wall.force[:] = 0.0
         for g in self.wall_groups:
-            g.apply(p, ctx)
+            g.apply(self)
         for g in self.body_groups:
             g.apply(p, ctx)
-        nb = self.neighbours
         for g in self.pair_groups:
-            g.prms.apply(p, nb.pair_i, nb.pair_j, g.history, ctx)
+            g.apply(self)
+        for g in self.bond_groups:
+            g.apply(self)
         for g in self.damping_groups:
             g.apply(p, ctx)
 

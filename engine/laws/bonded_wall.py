@@ -100,16 +100,20 @@ class BondedWallGroup:
         self.slots = np.zeros(0, np.int64)
         self.candidates = np.zeros(0, np.int64)
 
-    def refresh(self, p, grid_spacing: float) -> None:
+    category = "wall"
+
+    def on_rebuild(self, sim, old_keys) -> None:
         """Re-find the bonded ids' slots (those that left the domain drop out) and the elastic
         candidates among the other particles."""
+        p, grid_spacing = sim.particles, sim.neighbours.grid_spacing
         bonded = np.isin(p.id, self.bonded_ids)
         self.bonded_ids = np.sort(p.id[bonded])
         self.slots = np.flatnonzero(bonded).astype(np.int64)
         self.candidates = wall_candidates(p.pos, self.wall.origin, self.wall.normal,
                                           grid_spacing, bonded)
 
-    def apply(self, p, ctx: Context) -> None:
+    def apply(self, sim) -> None:
+        p, ctx = sim.particles, sim.ctx
         w = self.wall
         bonded_wall_forces(p.pos, p.pos0, p.rad, self.slots, w.origin, w.origin0,
                            self.prms.normalK, ctx.two_d, p.force, w.force)

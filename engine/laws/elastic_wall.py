@@ -95,11 +95,14 @@ class ElasticWallGroup:
         self.wall = wall
         self.candidates = np.zeros(0, np.int64)
 
-    def refresh(self, p, grid_spacing: float) -> None:
-        self.candidates = wall_candidates(p.pos, self.wall.origin, self.wall.normal, grid_spacing,
-                                          np.zeros(0, np.bool_))
+    category = "wall"
 
-    def apply(self, p, ctx: Context) -> None:
+    def on_rebuild(self, sim, old_keys) -> None:
+        self.candidates = wall_candidates(sim.particles.pos, self.wall.origin, self.wall.normal,
+                                          sim.neighbours.grid_spacing, np.zeros(0, np.bool_))
+
+    def apply(self, sim) -> None:
+        p, ctx = sim.particles, sim.ctx
         elastic_wall_forces(p.pos, p.rad, self.candidates, self.wall.origin, self.wall.normal,
                             self.prms.normalK, ctx.two_d, p.force, self.wall.force)
 
