@@ -19,10 +19,13 @@ import numpy as np
 from engine.domain import Domain
 from engine.integrate import integrate_rotation, integrate_translation, zero_rows
 from engine.laws.base import Context
+from engine.bonds import BondGroup
 from engine.laws.bonded_wall import BondedWallGroup, NRotBondedWallPrms
+from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.laws.damping import LinDampingPrms, RotDampingPrms
 from engine.laws.elastic_wall import ElasticWallGroup, NRotElasticWallPrms
 from engine.laws.gravity import GravityPrms
+from engine.laws.nrot_bond import NRotBondPrms
 from engine.laws.nrot_elastic import NRotElasticPrms
 from engine.laws.nrot_friction import NRotFrictionPrms
 from engine.laws.rot_elastic import RotElasticPrms
@@ -31,7 +34,9 @@ from engine.neighbours import ID_LIMIT, NeighbourList, remap_rows, wrap_periodic
 from engine.particles import PARTICLE_TYPES, Particles
 
 PAIR_LAWS = (NRotElasticPrms, NRotFrictionPrms, RotElasticPrms, FrictionPrms, RotFrictionPrms)
-ROTATIONAL_ONLY = (RotElasticPrms, FrictionPrms, RotFrictionPrms, RotDampingPrms)
+ROTATIONAL_ONLY = (RotElasticPrms, FrictionPrms, RotFrictionPrms, RotDampingPrms,
+                   BrittleBeamPrms)
+BOND_LAWS = (NRotBondPrms, BrittleBeamPrms)
 BODY_LAWS = (GravityPrms,)
 DAMPING_LAWS = (LinDampingPrms, RotDampingPrms)
 WALL_LAWS = (NRotElasticWallPrms, NRotBondedWallPrms)
@@ -43,25 +48,52 @@ class PairGroup:
     Interaction groups share one protocol: ``name``, ``category`` (the force-order category:
     "wall", "pair" or "bond"), ``on_rebuild(sim, old_keys)`` after every neighbour rebuild and
     ``apply(sim)`` in the force pass. A parameter record with a ``make_group(sim)`` method plugs a
-    new kind of group in without touching this file."""
+    new kind of group in without touching this file.
+
+    With exclusions (ESyS createExclusion) the group skips the pairs that are bonded in the
+    excluding groups; a pair whose bond breaks is admitted at once if it is in the Verlet list.
+    """
 
     category = "pair"
 
     def __init__(self, prms):
         self.prms = prms
         self.name = prms.name
+        self.excluders: list = []
+        self.pi = np.zeros(0, np.int64)
+        self.pj = np.zeros(0, np.int64)
+        self.keys = np.zeros(0, np.int64)
         self.history = np.zeros((0, prms.history_width))
 
+    def _select(self, sim):
+        nb = sim.neighbours
+        if not self.excluders:
+            return nb.pair_i, nb.pair_j, nb.keys
+        excluded = np.concatenate([g.keys() for g in self.excluders])
+        keep = ~np.isin(nb.keys, excluded)
+        return nb.pair_i[keep], nb.pair_j[keep], nb.keys[keep]
+
     def on_rebuild(self, sim, old_keys) -> None:
-        new_keys = sim.neighbours.keys
-        new = np.zeros((new_keys.shape[0], self.history.shape[1]))
-        if self.history.shape[1] and old_keys.shape[0]:
-            remap_rows(old_keys, self.history, new_keys, new)
-        self.history = new
+        pi, pj, keys = self._select(sim)
+        new = np.zeros((keys.shape[0], self.history.shape[1]))
+        if self.history.shape[1] and self.keys.shape[0]:
+            remap_rows(self.keys, self.history, keys, new)
+        self.pi, self.pj, self.keys, self.history = pi, pj, keys, new
+
+    def admit(self, sim, keys: np.ndarray) -> None:
+        """Pairs released by broken bonds join the group (those in the Verlet list)."""
+        nb = sim.neighbours
+        sel = np.isin(nb.keys, keys) & ~np.isin(nb.keys, self.keys)
+        if not sel.any():
+            return
+        self.pi = np.concatenate([self.pi, nb.pair_i[sel]])
+        self.pj = np.concatenate([self.pj, nb.pair_j[sel]])
+        self.keys = np.concatenate([self.keys, nb.keys[sel]])
+        self.history = np.concatenate(
+            [self.history, np.zeros((int(sel.sum()), self.history.shape[1]))])
 
     def apply(self, sim) -> None:
-        nb = sim.neighbours
-        self.prms.apply(sim.particles, nb.pair_i, nb.pair_j, self.history, sim.ctx)
+        self.prms.apply(sim.particles, self.pi, self.pj, self.history, sim.ctx)
 
 
 class Simulation:
@@ -90,6 +122,8 @@ class Simulation:
         self.wall_groups: list = []
         self.bond_groups: list = []
         self.meshes: dict[str, object] = {}
+        # bonds made by ESyS createConnections / readGeometry: (id1, id2, tag) arrays
+        self.connections = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
         self.body_groups: list = []
         self.damping_groups: list = []
         self.pre_step: list = []
@@ -186,6 +220,11 @@ class Simulation:
             g = PairGroup(prms)
             g.history = np.zeros((self.neighbours.n_pairs, prms.history_width))
             self.pair_groups.append(g)
+        elif isinstance(prms, BOND_LAWS):
+            id1, id2, tag = self.connections
+            sel = tag == prms.tag
+            g = BondGroup(prms, self, id1[sel], id2[sel])
+            self.bond_groups.append(g)
         elif isinstance(prms, NRotElasticWallPrms):
             g = ElasticWallGroup(prms, self.wall(prms.wallName))
             g.on_rebuild(self, None)
@@ -220,6 +259,40 @@ class Simulation:
         for groups in (self.pair_groups, self.wall_groups, self.bond_groups, self.body_groups):
             groups.sort(key=lambda grp: grp.name)
         return g
+
+    def add_connections(self, id1, id2, tag) -> int:
+        """Record bonds between particle ids (ESyS createConnections / a .geo file's
+        connections); bond groups created later with a matching tag use them. Returns the
+        number added."""
+        id1 = np.atleast_1d(np.asarray(id1, np.int64))
+        id2 = np.atleast_1d(np.asarray(id2, np.int64))
+        tag = np.broadcast_to(np.asarray(tag, np.int64), id1.shape).copy()
+        if id1.shape != id2.shape:
+            raise ValueError("connections need as many first as second particle ids")
+        known = np.isin(id1, self.particles.id) & np.isin(id2, self.particles.id)
+        if not known.all():
+            k = int(np.argmin(known))
+            raise ValueError(f"connection {int(id1[k])}-{int(id2[k])} refers to a particle id "
+                             f"that does not exist")
+        if np.any(id1 == id2):
+            raise ValueError(f"connection {int(id1[id1 == id2][0])} joins a particle to itself")
+        old1, old2, oldt = self.connections
+        self.connections = (np.concatenate([old1, id1]), np.concatenate([old2, id2]),
+                            np.concatenate([oldt, tag]))
+        return int(id1.shape[0])
+
+    def create_exclusion(self, name1: str, name2: str) -> None:
+        """ESyS createExclusion(interactionName1, interactionName2): the pair group ``name2``
+        skips every pair that is bonded in group ``name1``."""
+        g1, g2 = self.group(name1), self.group(name2)
+        if not isinstance(g2, PairGroup):
+            raise ValueError(f"createExclusion: {name2!r} must be an unbonded pair group "
+                             f"(got {type(g2).__name__})")
+        if not hasattr(g1, "keys"):
+            raise ValueError(f"createExclusion: {name1!r} must be a bonded or pair group")
+        g2.excluders.append(g1)
+        if self._started:
+            g2.on_rebuild(self, None)
 
     def set_motion(self, tag: int, translate: bool | None = None,
                    rotate: bool | None = None) -> int:
@@ -268,6 +341,16 @@ class Simulation:
         p.pos_rebuild[:] = p.pos
         self._needs_rebuild = False
 
+    def _update_bonds(self) -> None:
+        """ESyS updateInteractions: remove the bonds that broke in the last step and let their
+        pairs into the unbonded groups that excluded them."""
+        for g in self.bond_groups:
+            keys = g.update(self)
+            if keys.shape[0]:
+                for pg in self.pair_groups:
+                    if isinstance(pg, PairGroup) and g in pg.excluders:
+                        pg.admit(self, keys)
+
     def compute_forces(self) -> None:
         p = self.particles
         ctx = self.ctx
@@ -313,6 +396,7 @@ class Simulation:
         p = self.particles
         if self._needs_rebuild or self.neighbours.needs_rebuild(p.pos, p.pos_rebuild):
             self._rebuild()
+        self._update_bonds()
         self.compute_forces()
         if self.rotational:
             integrate_rotation(p.quat, p.angvel, p.torque, p.inv_inertia, p.rotates, self.dt,

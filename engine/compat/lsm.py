@@ -8,6 +8,8 @@ from __future__ import annotations
 import numpy as np
 
 from engine.compat import UnsupportedEsysCall, unsupported
+from engine.compat.fieldsavers import (FIELD_SAVER_PRMS, InteractionScalarFieldSaverPrms,
+                                       ParticleScalarFieldSaverPrms, WallVectorFieldSaverPrms)
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
 from engine.compat.vec import BoundingBox, Vec3
 from engine.domain import Domain
@@ -146,7 +148,7 @@ class Runnable:
 
 _PAIR_PRMS = (NRotElasticPrms, NRotFrictionPrms, RotElasticPrms, FrictionPrms, RotFrictionPrms,
               GravityPrms, LinDampingPrms, RotDampingPrms, NRotElasticWallPrms,
-              NRotBondedWallPrms)
+              NRotBondedWallPrms, NRotBondPrms, BrittleBeamPrms)
 
 
 class LsmMpi:
@@ -336,9 +338,24 @@ class LsmMpi:
                                 _vec(normal, f"createWall {name!r} normal"))
 
     def createInteractionGroup(self, prms):
-        if not isinstance(prms, _PAIR_PRMS):
+        if not isinstance(prms, _PAIR_PRMS) and not hasattr(prms, "make_group"):
             raise unsupported(f"createInteractionGroup({type(prms).__name__})")
-        self._engine().add_interaction(prms)
+        return self._engine().add_interaction(prms)
+
+    def createConnections(self, connections):
+        """Bonds from a ConnectionFinder (or any iterable of (id1, id2, tag) triples)."""
+        sim = self._engine()
+        if hasattr(connections, "connection_arrays"):
+            id1, id2, tag = connections.connection_arrays()
+        else:
+            rows = [tuple(c) for c in connections]
+            if not rows:
+                return
+            id1, id2, tag = (np.array(col, dtype=np.int64) for col in zip(*rows))
+        sim.add_connections(id1, id2, tag)
+
+    def createExclusion(self, interactionName1, interactionName2):
+        self._engine().create_exclusion(interactionName1, interactionName2)
 
     def moveWallBy(self, name, move):
         self._engine().move_wall_by(name, _vec(move, "moveWallBy displacement"))
@@ -368,6 +385,12 @@ class LsmMpi:
             raise ValueError(f"createCheckPointer needs CheckPointPrms, got {type(prms).__name__}")
         self._engine().savers.append(TextSnapshotter(prms, self.getNumTimeSteps))
 
+    def createFieldSaver(self, prms):
+        if not isinstance(prms, FIELD_SAVER_PRMS):
+            raise unsupported(f"createFieldSaver({type(prms).__name__})")
+        sim = self._engine()
+        sim.savers.append(prms.make_saver(sim))
+
     def runTimeStep(self):
         self._engine().step_once()
 
@@ -375,9 +398,15 @@ class LsmMpi:
         sim = self._engine()
         while sim.step < self._num_steps:
             sim.step_once()
+        for s in sim.savers:
+            if hasattr(s, "sink") and hasattr(s.sink, "_fh"):
+                s.sink._fh.flush()
 
     def exit(self):
-        pass
+        if self._sim is not None:
+            for s in self._sim.savers:
+                if hasattr(s, "close"):
+                    s.close()
 
     def __getattr__(self, name):
         if name.startswith("_"):
@@ -388,11 +417,10 @@ class LsmMpi:
 # ESyS names that exist in esys.lsm but that dembatch does not implement yet: using one fails
 # with a one-line UnsupportedEsysCall naming it.
 UNSUPPORTED_NAMES = (
-    "NRotBondPrms", "RotBondPrms", "BrittleBeamPrms", "RotThermBondPrms", "CappedNRotBondPrms",
+    "RotBondPrms", "RotThermBondPrms", "CappedNRotBondPrms",
     "NRotElasticTriMeshPrms", "NRotBondedTriMeshPrms", "NRotElasticMesh2DPrms",
-    "ParticleScalarFieldSaverPrms", "ParticleVectorFieldSaverPrms",
-    "InteractionScalarFieldSaverPrms", "InteractionVectorFieldSaverPrms",
-    "WallVectorFieldSaverPrms", "WallScalarFieldSaverPrms", "TriangleScalarFieldSaverPrms",
+    "ParticleVectorFieldSaverPrms", "InteractionVectorFieldSaverPrms",
+    "WallScalarFieldSaverPrms", "TriangleScalarFieldSaverPrms",
     "RestartCheckPointPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
     "HertzianViscoElasticPrms", "LinearDashpotPrms", "LocalDampingPrms", "ABCDampingPrms",
     "RotLocalDampingPrms", "BuoyancyPrms", "ViscWallPrms", "SoftBondedWallPrms",
@@ -416,5 +444,7 @@ __all__ = [
     "LsmMpi", "NRotSphere", "RotSphere", "SimpleSphere", "Runnable", "CheckPointPrms",
     "NRotElasticPrms", "NRotFrictionPrms", "RotElasticPrms", "FrictionPrms", "RotFrictionPrms",
     "GravityPrms", "LinDampingPrms", "RotDampingPrms", "NRotElasticWallPrms",
-    "NRotBondedWallPrms", "Vec3", "BoundingBox", "UnsupportedEsysCall", *UNSUPPORTED_NAMES,
+    "NRotBondedWallPrms", "Vec3", "BoundingBox", "UnsupportedEsysCall", "NRotBondPrms",
+    "BrittleBeamPrms", "ParticleScalarFieldSaverPrms", "InteractionScalarFieldSaverPrms",
+    "WallVectorFieldSaverPrms", *UNSUPPORTED_NAMES,
 ]

@@ -3,7 +3,8 @@
 At each save step t two files are written: ``<prefix>_t=<t>_0.txt`` (header, 6 significant
 digits) and ``<prefix>_t=<t>_1.txt`` (data, 9 significant digits): the particle count, one line
 per particle (NRotSphere: 22 fields, RotSphere: 29 — seed tutorial section 2.2.2), the number of
-bonded interaction groups, and ``TMIG 0``. Steps: begin <= t <= end with (t - begin) % incr == 0,
+bonded interaction groups, each as its type (RotBonded / Bonded), its bond count and one
+``id1 id2 tag`` line per bond, and ``TMIG 0``. Steps: begin <= t <= end with (t - begin) % incr == 0,
 and t == end.
 """
 from __future__ import annotations
@@ -93,7 +94,13 @@ def write_snapshot(sim, prefix: str, t: int, num_steps: int) -> None:
             f += [_g(v, 9) for v in p.quat[k]]
             f += [_g(v, 9) for v in p.angvel[k]]
         lines.append(" ".join(f))
-    lines.append("0")
+    lines.append(str(len(sim.bond_groups)))
+    for g in sim.bond_groups:
+        lines.append("RotBonded" if getattr(g.prms, "rotational", False) else "Bonded")
+        lines.append(str(g.n))
+        order = np.lexsort((g.id2, g.id1))
+        tag = int(g.prms.tag)
+        lines.extend(f"{int(g.id1[k])} {int(g.id2[k])} {tag}" for k in order)
     lines.append("TMIG 0")
     _atomic_write(f"{prefix}_t={t}_1.txt", "\n".join(lines) + "\n")
 

@@ -1,0 +1,101 @@
+"""Bonded interaction groups: the bonds of one tag, kept by particle ids, with per-bond
+constants (fixed when the bond is made) and state (last forces), for any bond law
+(laws/nrot_bond.py, laws/brittle_beam.py).
+
+A bond law record provides ``constants(pos1, pos2, rad1, rad2, two_d)``, ``forces(sim, bonds)``,
+``broken(bonds) -> mask``, ``potential_energy(bonds)`` and ``state_width``; optionally
+``initial_state(pos1, pos2)``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine.neighbours import pair_keys
+
+
+def slots_of(ids_sorted_order, ids_sorted, wanted):
+    """Slots of the particle ids ``wanted`` (-1 where the id is gone)."""
+    where = np.searchsorted(ids_sorted, wanted)
+    where = np.minimum(where, max(ids_sorted.shape[0] - 1, 0))
+    found = ids_sorted.shape[0] > 0
+    ok = (ids_sorted[where] == wanted) if found else np.zeros(wanted.shape, bool)
+    return np.where(ok, ids_sorted_order[where] if found else -1, -1)
+
+
+class BondGroup:
+    """The bonds of one tag under one bond law (ESyS: a bonded interaction group)."""
+
+    category = "bond"
+
+    def __init__(self, prms, sim, id1: np.ndarray, id2: np.ndarray):
+        self.prms = prms
+        self.name = prms.name
+        self.id1 = np.asarray(id1, np.int64)
+        self.id2 = np.asarray(id2, np.int64)
+        self.n_broken = 0
+        self._map_slots(sim)
+        if np.any(self.s1 < 0) or np.any(self.s2 < 0):
+            k = int(np.argmax((self.s1 < 0) | (self.s2 < 0)))
+            raise ValueError(f"{prms.name}: bond {int(self.id1[k])}-{int(self.id2[k])} refers to "
+                             f"a particle id that does not exist")
+        p = sim.particles
+        x1, x2 = p.pos[self.s1], p.pos[self.s2]
+        d0 = x2 - x1
+        if sim.domain.periodic_x:
+            lx = sim.domain.length_x
+            d0[:, 0] -= lx * np.floor(d0[:, 0] / lx + 0.5)
+        self.d0 = d0
+        self.const = prms.constants(x1, x1 + d0, p.rad[self.s1], p.rad[self.s2],
+                                    sim.domain.two_d)
+        if hasattr(prms, "initial_state"):
+            self.state = prms.initial_state(x1, x1 + d0)
+        else:
+            self.state = np.zeros((self.id1.shape[0], prms.state_width))
+        self.rsum = p.rad[self.s1] + p.rad[self.s2]
+
+    @property
+    def n(self) -> int:
+        return self.id1.shape[0]
+
+    def _map_slots(self, sim) -> None:
+        ids = sim.particles.id
+        order = np.argsort(ids, kind="stable")
+        self.s1 = slots_of(order, ids[order], self.id1)
+        self.s2 = slots_of(order, ids[order], self.id2)
+
+    def _keep(self, mask: np.ndarray) -> None:
+        for f in ("id1", "id2", "s1", "s2", "d0", "const", "state", "rsum"):
+            setattr(self, f, np.ascontiguousarray(getattr(self, f)[mask]))
+
+    def keys(self) -> np.ndarray:
+        """Pair keys (min id, max id) of the bonds in the group."""
+        return pair_keys(np.arange(self.n), np.arange(self.n) + self.n,
+                         np.concatenate([self.id1, self.id2])) if self.n else \
+            np.zeros(0, np.int64)
+
+    def on_rebuild(self, sim, old_keys) -> None:
+        """Particles may have been removed or reordered: re-find the slots; bonds whose
+        particle has left the domain are dropped."""
+        self._map_slots(sim)
+        gone = (self.s1 < 0) | (self.s2 < 0)
+        if gone.any():
+            self._keep(~gone)
+
+    def update(self, sim) -> np.ndarray:
+        """Remove the bonds that broke in the last step; returns their pair keys."""
+        if not self.n:
+            return np.zeros(0, np.int64)
+        broken = self.prms.broken(self)
+        if not broken.any():
+            return np.zeros(0, np.int64)
+        keys = self.keys()[broken]
+        self.n_broken += int(broken.sum())
+        self._keep(~broken)
+        return keys
+
+    def apply(self, sim) -> None:
+        if self.n:
+            self.prms.forces(sim, self)
+
+    def potential_energy(self) -> float:
+        return self.prms.potential_energy(self)

@@ -1,0 +1,112 @@
+"""Savers: quantities recorded during a run, on ESyS's schedule (beginTimeStep, endTimeStep,
+timeStepIncr). A saver pairs a quantity (a function of the simulation returning a float or a
+1-D array) with a sink that stores it (ESyS ASCII files in engine.compat, HDF5 series later).
+
+Quantities (ESyS field names):
+  particle scalars  e_kin (= e_kin_linear + e_kin_rot), e_kin_linear = sum 1/2 m v^2,
+                    e_kin_rot = sum 1/2 I w^2 (RotSphere)
+  interaction       count (bonds in a bond group; touching pairs in a pair group),
+  scalars           potential_energy (bond groups: the law's; pair groups: 1/2 k_eff overlap^2
+                    for the elastic part)
+  wall vectors      Position (origin), Force (force on the particles), 3 values per wall
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """Steps t with begin <= t <= end and (t - begin) % incr == 0."""
+
+    begin: int
+    end: int
+    incr: int
+
+    def __post_init__(self):
+        for name in ("begin", "end", "incr"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < 0:
+                raise ValueError(f"saver {name}TimeStep must be an integer >= 0, got {v!r}")
+        if self.incr < 1:
+            raise ValueError("saver timeStepIncr must be >= 1, got 0")
+        if self.end < self.begin:
+            raise ValueError(f"saver endTimeStep ({self.end}) must be >= beginTimeStep "
+                             f"({self.begin})")
+
+    def due(self, t: int) -> bool:
+        return self.begin <= t <= self.end and (t - self.begin) % self.incr == 0
+
+
+def kinetic_energy(sim, part: str = "total") -> float:
+    p = sim.particles
+    inner = sim.inner_mask()
+    lin = 0.5 * float((p.mass[inner] * (p.vel[inner] ** 2).sum(axis=1)).sum())
+    if part == "linear" or not sim.rotational:
+        return lin if part != "rot" else 0.0
+    rot = 0.5 * float((p.inertia[inner] * (p.angvel[inner] ** 2).sum(axis=1)).sum())
+    return rot if part == "rot" else lin + rot
+
+
+PARTICLE_SCALARS = {
+    "e_kin": lambda sim: kinetic_energy(sim, "total"),
+    "e_kin_linear": lambda sim: kinetic_energy(sim, "linear"),
+    "e_kin_rot": lambda sim: kinetic_energy(sim, "rot"),
+}
+
+
+def interaction_count(sim, group) -> float:
+    if hasattr(group, "n") and group.category == "bond":
+        return float(group.n)
+    if hasattr(group, "pi"):
+        p = sim.particles
+        d = p.pos[group.pi] - p.pos[group.pj]
+        if sim.domain.periodic_x:
+            lx = sim.domain.length_x
+            d[:, 0] -= lx * np.floor(d[:, 0] / lx + 0.5)
+        rs = p.rad[group.pi] + p.rad[group.pj]
+        return float(((d ** 2).sum(axis=1) < rs * rs).sum())
+    raise ValueError(f"interaction group {group.name!r} has no field 'count'")
+
+
+def interaction_potential_energy(sim, group) -> float:
+    if group.category == "bond":
+        return group.potential_energy()
+    raise ValueError(f"interaction group {group.name!r}: field 'potential_energy' is only "
+                     f"available for bonded groups")
+
+
+INTERACTION_SCALARS = {
+    "count": interaction_count,
+    "potential_energy": interaction_potential_energy,
+}
+
+
+def wall_vector(sim, walls: list[str], field: str) -> np.ndarray:
+    if field not in ("Position", "Force"):
+        raise ValueError(f"wall field must be Position or Force, got {field!r}")
+    out = []
+    for name in walls:
+        w = sim.wall(name)
+        out.append(w.origin.copy() if field == "Position" else w.force.copy())
+    return np.concatenate(out)
+
+
+class Saver:
+    """Evaluates ``quantity(sim)`` at the scheduled steps and hands it to ``sink.write``."""
+
+    def __init__(self, name: str, quantity, schedule: Schedule, sink):
+        self.name = name
+        self.quantity = quantity
+        self.schedule = schedule
+        self.sink = sink
+
+    def on_step(self, sim) -> None:
+        if self.schedule.due(sim.step):
+            self.sink.write(sim.step, self.quantity(sim))
+
+    def close(self) -> None:
+        if hasattr(self.sink, "close"):
+            self.sink.close()
