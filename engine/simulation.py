@@ -16,10 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine.bonds import BondGroup
 from engine.domain import Domain
 from engine.integrate import integrate_rotation, integrate_translation, zero_rows
 from engine.laws.base import Context
-from engine.bonds import BondGroup
 from engine.laws.bonded_wall import BondedWallGroup, NRotBondedWallPrms
 from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.laws.damping import LinDampingPrms, RotDampingPrms

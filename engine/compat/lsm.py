@@ -8,8 +8,12 @@ from __future__ import annotations
 import numpy as np
 
 from engine.compat import UnsupportedEsysCall, unsupported
-from engine.compat.fieldsavers import (FIELD_SAVER_PRMS, InteractionScalarFieldSaverPrms,
-                                       ParticleScalarFieldSaverPrms, WallVectorFieldSaverPrms)
+from engine.compat.fieldsavers import (
+    FIELD_SAVER_PRMS,
+    InteractionScalarFieldSaverPrms,
+    ParticleScalarFieldSaverPrms,
+    WallVectorFieldSaverPrms,
+)
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
 from engine.compat.vec import BoundingBox, Vec3
 from engine.domain import Domain
@@ -25,6 +29,8 @@ from engine.laws import (
     RotElasticPrms,
     RotFrictionPrms,
 )
+from engine.laws.brittle_beam import BrittleBeamPrms
+from engine.laws.nrot_bond import NRotBondPrms
 from engine.particles import PARTICLE_TYPES
 from engine.simulation import Simulation
 
