@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 import sys
 import traceback
 from importlib import resources
@@ -57,6 +58,14 @@ def esys_cmd(script: str | None, script_args: tuple[str, ...], example: str | No
         click.echo(f"error: {where + ': ' if where else ''}{exc}", err=True)
         sys.exit(1)
     except ValueError as exc:
+        where = _script_line(exc, script)
+        click.echo(f"error: {where + ': ' if where else ''}{exc}", err=True)
+        sys.exit(1)
+    except TypeError as exc:
+        # a call into the ESyS API with missing or unknown arguments
+        if not re.search(r"(missing \d+ required|unexpected keyword argument|positional argument)",
+                         str(exc)):
+            raise
         where = _script_line(exc, script)
         click.echo(f"error: {where + ': ' if where else ''}{exc}", err=True)
         sys.exit(1)

@@ -1,6 +1,7 @@
 """Quaternion helpers for numba kernels. A quaternion is (w, x, y, z), stored as 4 floats.
 
-ESyS-Particle's conventions: the product (s1, v1)(s2, v2) = (s1 s2 - v1.v2, s1 v2 + s2 v1 + v1 x v2);
+ESyS-Particle's conventions: the product (s1, v1)(s2, v2) = (s1 s2 - v1.v2, s1 v2 + s2 v1 +
+v1 x v2);
 the inverse of a unit quaternion is its conjugate; ``to_matrix`` gives the matrix that takes a
 global vector into the body frame (the transpose of the usual rotation matrix R(q)).
 """

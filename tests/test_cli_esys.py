@@ -49,11 +49,20 @@ def _script(tmp_path, body: str) -> Path:
 
 def test_unsupported_prms_is_one_line_error(tmp_path):
     s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
-                          "b = BrittleBeamPrms(name='b', youngsModulus=1.0)\n")
+                          "b = HertzianElasticPrms(name='b', youngsModulus=1.0)\n")
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
-    assert r.stderr.strip() == ("error: s.py:4: esys.lsm.BrittleBeamPrms is not supported by "
+    assert r.stderr.strip() == ("error: s.py:4: esys.lsm.HertzianElasticPrms is not supported by "
                                 "dembatch")
+
+
+def test_wrong_arguments_are_one_line_error(tmp_path):
+    s = _script(tmp_path, "b = BrittleBeamPrms(name='b', youngsModulus=1.0)\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 1
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: s.py:3: ")
+    assert "poissonsRatio" in lines[0]
 
 
 def test_unsupported_method_is_one_line_error(tmp_path):

@@ -4,7 +4,8 @@ At each save step t two files are written: ``<prefix>_t=<t>_0.txt`` (header, 6 s
 digits) and ``<prefix>_t=<t>_1.txt`` (data, 9 significant digits): the particle count, one line
 per particle (NRotSphere: 22 fields, RotSphere: 29 — seed tutorial section 2.2.2), the number of
 bonded interaction groups, each as its type (RotBonded / Bonded), its bond count and one
-``id1 id2 tag`` line per bond, and ``TMIG 0``. Steps: begin <= t <= end with (t - begin) % incr == 0,
+``id1 id2 tag`` line per bond, and ``TMIG 0``.
+Steps: begin <= t <= end with (t - begin) % incr == 0,
 and t == end.
 """
 from __future__ import annotations
