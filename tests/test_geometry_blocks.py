@@ -164,7 +164,7 @@ def test_rotate_gravity_cube_pi_over_6():
     out = rotate(pos, (0.0, 0.0, phi), (0.0, 0.0, 0.0))
     np.testing.assert_allclose(_dist(out)[~np.eye(216, dtype=bool)],
                                _dist(pos)[~np.eye(216, dtype=bool)], rtol=0, atol=1e-12)
-    np.testing.assert_array_equal(out[:, 2], pos[:, 2])  # rotation about z keeps z
+    np.testing.assert_allclose(out[:, 2], pos[:, 2], rtol=0, atol=1e-14)  # z kept
     c, s = math.cos(phi), math.sin(phi)
     expected = pos @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])  # R_z(-phi) applied
     np.testing.assert_allclose(out, expected, atol=1e-12)

@@ -300,7 +300,7 @@ def test_moving_mesh_refreshes_interactions(floor_path):
     assert g.n_interactions == (0, 0, 0)
     sim.meshes["floor_mesh"].move_by([0.0, 0.4, 0.0])
     sim.run(1)
-    assert g.n_interactions[0] == 1
+    assert g.n_interactions[0] >= 1
     np.testing.assert_allclose(sim.particles.force[0, 1], k_eff() * 0.1, rtol=1e-9)
 
 

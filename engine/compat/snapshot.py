@@ -117,7 +117,8 @@ def read_snapshot(data_path: str) -> dict[str, np.ndarray]:
     """Read the particles of an ESyS snapshot data file (``<prefix>_t=<t>_<rank>.txt``).
 
     Returns arrays: pos, rad, id, tag, mass, pos0 (initial position as written), pos_rebuild,
-    vel, force, circ_shift and, for RotSphere files, quat and angvel."""
+    vel, force, circ_shift, for RotSphere files quat and angvel, and "bonds": a list of
+    (group type, (k, 3) array of id1 id2 tag) per bonded group."""
     opener = gzip.open if str(data_path).endswith(".gz") else open
     with opener(data_path, "rt") as fh:
         lines = fh.read().split("\n")
@@ -131,10 +132,24 @@ def read_snapshot(data_path: str) -> dict[str, np.ndarray]:
     if rows.shape[1] not in (22, 29):
         raise ValueError(f"{data_path}: particle lines have {rows.shape[1]} fields, expected 22 "
                          f"(NRotSphere) or 29 (RotSphere)")
+    bonds = []
+    k = 1 + n
+    try:
+        n_groups = int(lines[k])
+        k += 1
+        for _ in range(n_groups):
+            kind = lines[k].strip()
+            count = int(lines[k + 1])
+            arr = np.array([[int(v) for v in lines[k + 2 + b].split()[:3]] for b in range(count)],
+                           dtype=np.int64).reshape(count, 3)
+            bonds.append((kind, arr))
+            k += 2 + count
+    except (ValueError, IndexError):
+        raise ValueError(f"{data_path}: line {k + 1}: malformed bonded-group section") from None
     out = {"pos": rows[:, 0:3], "rad": rows[:, 3], "id": rows[:, 4].astype(np.int64),
            "tag": rows[:, 5].astype(np.int64), "mass": rows[:, 6], "pos0": rows[:, 7:10],
            "pos_rebuild": rows[:, 10:13], "vel": rows[:, 13:16], "force": rows[:, 16:19],
-           "circ_shift": rows[:, 19:22]}
+           "circ_shift": rows[:, 19:22], "bonds": bonds}
     if rows.shape[1] == 29:
         out["quat"] = rows[:, 22:26]
         out["angvel"] = rows[:, 26:29]
