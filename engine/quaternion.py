@@ -7,7 +7,6 @@ global vector into the body frame (the transpose of the usual rotation matrix R(
 """
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 
@@ -21,30 +20,22 @@ def qmul(a0, a1, a2, a3, b0, b1, b2, b3):
 
 @njit(cache=True)
 def to_matrix(w, x, y, z):
-    """ESyS Quaternion::to_matrix (global -> body frame)."""
-    m = np.empty((3, 3))
-    m[0, 0] = w * w + x * x - y * y - z * z
-    m[0, 1] = 2.0 * (x * y + w * z)
-    m[0, 2] = 2.0 * (x * z - w * y)
-    m[1, 0] = 2.0 * (x * y - w * z)
-    m[1, 1] = w * w - x * x + y * y - z * z
-    m[1, 2] = 2.0 * (y * z + w * x)
-    m[2, 0] = 2.0 * (x * z + w * y)
-    m[2, 1] = 2.0 * (y * z - w * x)
-    m[2, 2] = w * w - x * x - y * y + z * z
-    return m
+    """ESyS Quaternion::to_matrix (global -> body frame), as a row-major 9-tuple."""
+    return (w * w + x * x - y * y - z * z, 2.0 * (x * y + w * z), 2.0 * (x * z - w * y),
+            2.0 * (x * y - w * z), w * w - x * x + y * y - z * z, 2.0 * (y * z + w * x),
+            2.0 * (x * z + w * y), 2.0 * (y * z - w * x), w * w - x * x - y * y + z * z)
 
 
 @njit(cache=True)
 def matvec(m, v0, v1, v2):
-    return (m[0, 0] * v0 + m[0, 1] * v1 + m[0, 2] * v2,
-            m[1, 0] * v0 + m[1, 1] * v1 + m[1, 2] * v2,
-            m[2, 0] * v0 + m[2, 1] * v1 + m[2, 2] * v2)
+    return (m[0] * v0 + m[1] * v1 + m[2] * v2,
+            m[3] * v0 + m[4] * v1 + m[5] * v2,
+            m[6] * v0 + m[7] * v1 + m[8] * v2)
 
 
 @njit(cache=True)
 def matTvec(m, v0, v1, v2):
     """m transposed times v."""
-    return (m[0, 0] * v0 + m[1, 0] * v1 + m[2, 0] * v2,
-            m[0, 1] * v0 + m[1, 1] * v1 + m[2, 1] * v2,
-            m[0, 2] * v0 + m[1, 2] * v1 + m[2, 2] * v2)
+    return (m[0] * v0 + m[3] * v1 + m[6] * v2,
+            m[1] * v0 + m[4] * v1 + m[7] * v2,
+            m[2] * v0 + m[5] * v1 + m[8] * v2)

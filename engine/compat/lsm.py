@@ -31,6 +31,8 @@ from engine.laws import (
 )
 from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.laws.nrot_bond import NRotBondPrms
+from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
+from engine.mesh import add_mesh, read_msh
 from engine.particles import PARTICLE_TYPES
 from engine.simulation import Simulation
 
@@ -360,6 +362,10 @@ class LsmMpi:
             id1, id2, tag = (np.array(col, dtype=np.int64) for col in zip(*rows))
         sim.add_connections(id1, id2, tag)
 
+    def readMesh(self, fileName, meshName):
+        """ESyS readMesh: a triangle mesh wall from an ESyS .msh file."""
+        add_mesh(self._engine(), read_msh(fileName, meshName))
+
     def createExclusion(self, interactionName1, interactionName2):
         self._engine().create_exclusion(interactionName1, interactionName2)
 
@@ -424,7 +430,7 @@ class LsmMpi:
 # with a one-line UnsupportedEsysCall naming it.
 UNSUPPORTED_NAMES = (
     "RotBondPrms", "RotThermBondPrms", "CappedNRotBondPrms",
-    "NRotElasticTriMeshPrms", "NRotBondedTriMeshPrms", "NRotElasticMesh2DPrms",
+    "NRotBondedTriMeshPrms", "NRotElasticMesh2DPrms",
     "ParticleVectorFieldSaverPrms", "InteractionVectorFieldSaverPrms",
     "WallScalarFieldSaverPrms", "TriangleScalarFieldSaverPrms",
     "RestartCheckPointPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
@@ -452,5 +458,5 @@ __all__ = [
     "GravityPrms", "LinDampingPrms", "RotDampingPrms", "NRotElasticWallPrms",
     "NRotBondedWallPrms", "Vec3", "BoundingBox", "UnsupportedEsysCall", "NRotBondPrms",
     "BrittleBeamPrms", "ParticleScalarFieldSaverPrms", "InteractionScalarFieldSaverPrms",
-    "WallVectorFieldSaverPrms", *UNSUPPORTED_NAMES,
+    "WallVectorFieldSaverPrms", "NRotElasticTriMeshPrms", *UNSUPPORTED_NAMES,
 ]

@@ -34,6 +34,7 @@ problem raises a one-line ``ValueError("<path>:<line>: ...")`` and nothing is re
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 
@@ -50,7 +51,7 @@ class _Lines:
     def __init__(self, path: str, text: str):
         self.path = path
         raw = text.splitlines()
-        self.items = [(k + 1, ln.split()) for k, ln in enumerate(raw) if ln.strip()]
+        self.items = [(k + 1, tok) for k, ln in enumerate(raw) if (tok := ln.split())]
         self.pos = 0
         self.last_line = len(raw)
 
@@ -98,46 +99,43 @@ def _float(lines: _Lines, lineno: int, s: str, what: str) -> float:
 
 def _table(lines: _Lines, count: int, ncol: int, what: str, end_word: str) -> tuple[list, list]:
     """Read ``count`` rows of ``ncol`` tokens; returns (linenos, rows)."""
-    linenos = []
-    rows = []
-    for _ in range(count):
-        lineno, tok = lines.next(f"{what} line ({count} expected)")
-        if len(tok) != ncol:
-            if tok[0] == end_word:
-                raise lines.error(lineno, f"found '{end_word}' after {len(rows)} {what} lines, "
-                                          f"header says {count}")
-            raise lines.error(lineno, f"{what} line needs {ncol} values, got {len(tok)}")
-        linenos.append(lineno)
-        rows.append(tok)
-    return linenos, rows
+    block = lines.items[lines.pos:lines.pos + count]
+    bad = [k for k, (_, tok) in enumerate(block) if len(tok) != ncol]
+    if bad:
+        lineno, tok = block[bad[0]]
+        if tok[0] == end_word:
+            raise lines.error(lineno, f"found '{end_word}' after {bad[0]} {what} lines, "
+                                      f"header says {count}")
+        raise lines.error(lineno, f"{what} line needs {ncol} values, got {len(tok)}")
+    if len(block) < count:
+        raise lines.error(lines.last_line + 1, f"unexpected end of file, expected {what} line "
+                                               f"({count} expected, got {len(block)})")
+    lines.pos += count
+    return [ln for ln, _ in block], [tok for _, tok in block]
 
 
 def _convert(lines: _Lines, linenos, rows, cols, dtype, names):
     """Convert the given columns of ``rows`` to ``dtype``; error names the first bad line."""
-    n = len(rows)
-    if n == 0:
+    if not rows:
         return np.zeros((0, len(cols)), dtype=dtype)
-    arr = np.array(rows, dtype=object)[:, cols]
+    arr = np.array(rows)[:, cols]
     try:
-        if dtype is np.int64:
-            out = np.array([[int(v) for v in row] for row in arr], dtype=np.int64)
-        else:
-            out = arr.astype(np.float64)
-            if not np.all(np.isfinite(out)):
-                raise ValueError
+        out = arr.astype(dtype)
+        if dtype is np.float64 and not np.all(np.isfinite(out)):
+            raise ValueError
         return out
     except (ValueError, OverflowError):
         pass
     # slow path: locate the offending value
-    for lineno, row in zip(linenos, arr):
+    for lineno, row in zip(linenos, arr.tolist()):
         for name, v in zip(names, row):
             if dtype is np.int64:
                 try:
-                    int(v)
+                    val = int(v)
                 except ValueError:
                     raise lines.error(lineno, f"{name} is not an integer: '{v}'") from None
-                except OverflowError:  # pragma: no cover - int() of a str does not overflow
-                    raise lines.error(lineno, f"{name} is out of range: '{v}'") from None
+                if not -(2**63) <= val < 2**63:
+                    raise lines.error(lineno, f"{name} is out of range: '{v}'")
             else:
                 _float(lines, lineno, v, name)
     raise lines.error(linenos[0], "unreadable values")  # pragma: no cover
@@ -161,6 +159,16 @@ def read_geo(path) -> dict:
     except UnicodeDecodeError:
         raise ValueError(f"{spath}:1: not a text (UTF-8) geometry file") from None
 
+    gc_was_enabled = gc.isenabled()
+    gc.disable()  # many small lists: keep the cyclic GC from rescanning them (big files)
+    try:
+        return _parse(spath, text)
+    finally:
+        if gc_was_enabled:
+            gc.enable()
+
+
+def _parse(spath: str, text: str) -> dict:
     lines = _Lines(spath, text)
 
     # --- header -------------------------------------------------------------------------------
