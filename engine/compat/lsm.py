@@ -33,7 +33,7 @@ from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.laws.nrot_bond import NRotBondPrms
 from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
 from engine.mesh import add_mesh, read_msh
-from engine.particles import PARTICLE_TYPES
+from engine.particles import ESYS_PI, PARTICLE_TYPES
 from engine.simulation import Simulation
 
 
@@ -361,6 +361,23 @@ class LsmMpi:
                 return
             id1, id2, tag = (np.array(col, dtype=np.int64) for col in zip(*rows))
         sim.add_connections(id1, id2, tag)
+
+    def readGeometry(self, fileName):
+        """ESyS readGeometry: particles (mass from unit density: 4/3 pi r^3, 2D pi r^2) and
+        bonds from a GenGeo/ESyS .geo file; the file's bounding box and periodicity become the
+        spatial domain unless setSpatialDomain was called."""
+        from engine.geometry import read_geo
+        geo = read_geo(fileName)
+        if self._domain is None:
+            self._two_d = self._two_d or geo["dim"] == "2D"
+            self._set_domain(tuple(geo["bbox_min"]), tuple(geo["bbox_max"]),
+                             bool(geo["periodic"][0]))
+        sim = self._engine()
+        r = geo["rad"]
+        mass = (ESYS_PI * r * r) if geo["dim"] == "2D" else (4.0 / 3.0) * ESYS_PI * r ** 3
+        sim.add_particles(geo["pos"], r, mass=mass, ids=geo["id"], tags=geo["tag"])
+        if geo["bond_id1"].shape[0]:
+            sim.add_connections(geo["bond_id1"], geo["bond_id2"], geo["bond_tag"])
 
     def readMesh(self, fileName, meshName):
         """ESyS readMesh: a triangle mesh wall from an ESyS .msh file."""

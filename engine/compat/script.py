@@ -29,6 +29,9 @@ class _UnsupportedEsysFinder(importlib.abc.MetaPathFinder):
     def find_spec(self, fullname, path=None, target=None):
         if fullname == "esys" or fullname.startswith("esys."):
             if fullname not in sys.modules:
+                parent = fullname.rsplit(".", 1)[0]
+                if parent in ALIASES:  # "from esys.lsm.geometry import Name" of a missing name
+                    raise unsupported(fullname)
                 raise unsupported(f"module {fullname}")
         return None
 

@@ -1,5 +1,10 @@
-"""Geometry generators (particle packings)."""
+"""Geometry: packings (random insertion, cubic/hexagonal/simple lattices), bonds between
+touching particles (ESyS ConnectionFinder) and GenGeo/ESyS .geo files."""
 
+from .blocks import cubic_block, hexag_block, rotate, simple_block, translate
+from .connections import find_connections
+from .geo_file import read_geo, write_geo
 from .random_packer import packing_porosity, random_box_pack
 
-__all__ = ["random_box_pack", "packing_porosity"]
+__all__ = ["random_box_pack", "packing_porosity", "cubic_block", "hexag_block", "simple_block",
+           "rotate", "translate", "find_connections", "read_geo", "write_geo"]
