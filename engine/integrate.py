@@ -11,7 +11,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate_translation(pos, vel, force, inv_mass, dynamic, dt, two_d):
     for p in range(pos.shape[0]):
         if two_d:
@@ -24,7 +24,7 @@ def integrate_translation(pos, vel, force, inv_mass, dynamic, dt, two_d):
             pos[p, a] += vel[p, a] * dt
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate_rotation(quat, angvel, torque, inv_inertia, rotates, dt, two_d):
     for p in range(quat.shape[0]):
         if two_d:
@@ -59,7 +59,7 @@ def integrate_rotation(quat, angvel, torque, inv_inertia, rotates, dt, two_d):
         quat[p, 3] = n3 / norm
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def zero_rows(a):
     for p in range(a.shape[0]):
         for c in range(a.shape[1]):

@@ -35,6 +35,7 @@ class WallLoader:
         self.sim = sim
         self.wall = sim.wall(wall_name)
         self.velocity = _vector("WallLoader", "vPlate", velocity)
+        self._v = tuple(float(c) for c in self.velocity)
         self.start_time = int(start_time)
         self.ramp_time = int(ramp_time)
         self.calls = 0  # ESyS's Nt
@@ -49,9 +50,8 @@ class WallLoader:
         if self.calls >= self.start_time:
             f = self.ramp_factor()
             dt = self.sim.dt
-            d = np.array([f * self.velocity[0] * dt, f * self.velocity[1] * dt,
-                          f * self.velocity[2] * dt])
-            self.sim.move_wall_by(self.wall.name, d)
+            vx, vy, vz = self._v
+            self.sim.move_wall_by(self.wall.name, (f * vx * dt, f * vy * dt, f * vz * dt))
         self.calls += 1
 
     def state(self) -> dict:

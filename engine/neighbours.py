@@ -14,7 +14,7 @@ from numba import njit
 ID_LIMIT = 1 << 31  # particle ids must be below this to form 64-bit pair keys
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def min_image(dx: float, periodic_x: bool, lx: float) -> float:
     """x component of a separation under the periodic-x minimum-image convention."""
     if periodic_x:
@@ -22,7 +22,7 @@ def min_image(dx: float, periodic_x: bool, lx: float) -> float:
     return dx
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _bin_particles(pos, lo, inv_cell, nc):
     n = pos.shape[0]
     ncell = nc[0] * nc[1] * nc[2]
@@ -51,7 +51,7 @@ def _bin_particles(pos, lo, inv_cell, nc):
     return cell_of, start, order
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _neighbour_offsets(n_cells: int, periodic: bool):
     """Distinct cell offsets -1, 0, +1 along one axis (fewer when the axis has < 3 cells)."""
     if n_cells == 1:
@@ -67,7 +67,7 @@ def _neighbour_offsets(n_cells: int, periodic: bool):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def build_pairs(pos, rad, lo, inv_cell, nc, periodic_x, lx, skin, out_i, out_j):
     """Fill out_i/out_j with all pairs i < j closer than r_i + r_j + skin.
 
@@ -116,7 +116,7 @@ def build_pairs(pos, rad, lo, inv_cell, nc, periodic_x, lx, skin, out_i, out_j):
     return count
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def max_displacement_sq(pos, pos_rebuild):
     """Largest squared displacement of any particle since the last rebuild."""
     best = 0.0
@@ -130,7 +130,7 @@ def max_displacement_sq(pos, pos_rebuild):
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def pair_keys(pi, pj, ids):
     """64-bit key (min id, max id) of each pair, independent of storage slots."""
     keys = np.empty(pi.shape[0], np.int64)
@@ -143,7 +143,7 @@ def pair_keys(pi, pj, ids):
     return keys
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def remap_rows(old_keys, old_rows, new_keys, new_rows):
     """Copy each history row of old_rows to the new pair with the same key; others stay zero."""
     order = np.argsort(old_keys)
@@ -157,7 +157,7 @@ def remap_rows(old_keys, old_rows, new_keys, new_rows):
                 new_rows[k, c] = old_rows[src, c]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wrap_periodic_x(pos, pos0, circ_shift, lo_x, lx):
     """Bring x back into [lo_x, lo_x + lx); the initial position moves with the particle."""
     hi_x = lo_x + lx

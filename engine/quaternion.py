@@ -10,7 +10,7 @@ from __future__ import annotations
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def qmul(a0, a1, a2, a3, b0, b1, b2, b3):
     return (a0 * b0 - (a1 * b1 + a2 * b2 + a3 * b3),
             a0 * b1 + b0 * a1 + (a2 * b3 - a3 * b2),
@@ -18,7 +18,7 @@ def qmul(a0, a1, a2, a3, b0, b1, b2, b3):
             a0 * b3 + b0 * a3 + (a1 * b2 - a2 * b1))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def to_matrix(w, x, y, z):
     """ESyS Quaternion::to_matrix (global -> body frame), as a row-major 9-tuple."""
     return (w * w + x * x - y * y - z * z, 2.0 * (x * y + w * z), 2.0 * (x * z - w * y),
@@ -26,14 +26,14 @@ def to_matrix(w, x, y, z):
             2.0 * (x * z + w * y), 2.0 * (y * z - w * x), w * w - x * x - y * y + z * z)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def matvec(m, v0, v1, v2):
     return (m[0] * v0 + m[1] * v1 + m[2] * v2,
             m[3] * v0 + m[4] * v1 + m[5] * v2,
             m[6] * v0 + m[7] * v1 + m[8] * v2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def matTvec(m, v0, v1, v2):
     """m transposed times v."""
     return (m[0] * v0 + m[3] * v1 + m[6] * v2,

@@ -133,11 +133,16 @@ class Simulation:
         self.n_removed = 0
         self._needs_rebuild = True
         self._started = False
+        self._ctx = None
 
     # ---------------------------------------------------------------- building
     @property
     def ctx(self) -> Context:
-        return Context(self.dt, self.domain.two_d, self.domain.periodic_x, self.domain.length_x)
+        c = self._ctx
+        if c is None or c.dt != self.dt:
+            c = self._ctx = Context(self.dt, self.domain.two_d, self.domain.periodic_x,
+                                    self.domain.length_x)
+        return c
 
     @property
     def time(self) -> float:
@@ -310,10 +315,14 @@ class Simulation:
 
     # ---------------------------------------------------------------- walls
     def move_wall_by(self, name: str, d) -> None:
-        w = self.wall(name)
-        d = np.asarray(d, dtype=np.float64).reshape(3)
-        w.move_by(d)
-        w.velocity = d / self.dt
+        w = self.walls.get(name) or self.wall(name)
+        dx, dy, dz = (float(c) for c in d)
+        o = w.origin
+        o[0] += dx
+        o[1] += dy
+        o[2] += dz
+        v = w.velocity
+        v[0], v[1], v[2] = dx / self.dt, dy / self.dt, dz / self.dt
 
     def apply_force_to_wall(self, group_name: str, force) -> None:
         """ESyS applyForceToWall: servo the group's wall so the particles push back ``force``."""

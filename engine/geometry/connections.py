@@ -29,7 +29,7 @@ from numba import njit
 __all__ = ["find_connections"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cell_range(c, n, periodic):
     """Offsets (-1..1) of the 3-cell stencil around cell c along one axis, no duplicates."""
     if periodic:
@@ -43,7 +43,7 @@ def _cell_range(c, n, periodic):
     return a, b
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _pair_kernel(pos, rad, cell, start, order, dims, max_dist, periodic, lx, out_i, out_j, fill):
     """Count (fill=False) or store (fill=True) pairs i < j with gap <= max_dist.
 

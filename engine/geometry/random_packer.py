@@ -66,7 +66,7 @@ _U64_11 = np.uint64(11)
 _INV_2_53 = 1.0 / 9007199254740992.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _rand01(state):
     """splitmix64 -> uniform double in [0, 1)."""
     s = state[0] + _U64_GOLDEN
@@ -78,7 +78,7 @@ def _rand01(state):
     return float(z >> _U64_11) * _INV_2_53
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cell_index(v, lo, cs, n, periodic):
     i = int(math.floor((v - lo) / cs))
     if periodic:
@@ -90,7 +90,7 @@ def _cell_index(v, lo, cs, n, periodic):
     return i
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _insert(j, px, py, pz, r, pos, rad, nxt, head, fp, ip):
     pos[j, 0] = px
     pos[j, 1] = py
@@ -104,7 +104,7 @@ def _insert(j, px, py, pz, r, pos, rad, nxt, head, fp, ip):
     head[c] = j
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cell_range(c, n, periodic):
     """First/last offsets (-1..1) of the 3-cell stencil around cell c, without duplicates."""
     if periodic:
@@ -118,7 +118,7 @@ def _cell_range(c, n, periodic):
     return a, b
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _overlaps(px, py, pz, r, pos, rad, nxt, head, fp, ip):
     """True if sphere (p, r) overlaps a stored particle by more than tol (min. image in x)."""
     per = ip[_PER] != 0
@@ -153,7 +153,7 @@ def _overlaps(px, py, pz, r, pos, rad, nxt, head, fp, ip):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _in_box(px, py, pz, r, fp, ip):
     tol = fp[_TOL]
     if ip[_PER] == 0:
@@ -167,7 +167,7 @@ def _in_box(px, py, pz, r, fp, ip):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _wrap_x(px, fp, ip):
     if ip[_PER] != 0:
         lo = fp[_LO0]
@@ -178,7 +178,7 @@ def _wrap_x(px, fp, ip):
     return px
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _try_accept(px, py, pz, r, n, pos, rad, nxt, head, fp, ip):
     """Validate candidate; insert it as particle n if valid.  Returns True on insertion."""
     if not (r >= fp[_RMIN] and r <= fp[_RMAX]):
@@ -194,7 +194,7 @@ def _try_accept(px, py, pz, r, n, pos, rad, nxt, head, fp, ip):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _random_phase(pos, rad, nxt, head, n, fails, fp, ip, state):
     """Phase 1.  Returns (n, fails, done)."""
     cap = rad.shape[0]
@@ -224,7 +224,7 @@ def _random_phase(pos, rad, nxt, head, n, fails, fp, ip, state):
     return n, fails, True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _nearest(px, py, pz, k, pos, rad, nxt, head, fp, ip, nb_pos, nb_r, nb_d):
     """k nearest particles to point p by surface distance |p-c|-r (minimum-image x positions).
 
@@ -276,7 +276,7 @@ def _nearest(px, py, pz, k, pos, rad, nxt, head, fp, ip, nb_pos, nb_r, nb_d):
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _closest_face(px, py, pz, fp, ip, face):
     """Nearest box face (wall) to p: face[0:3] = inward unit normal, face[3] = n . point_on_face.
 
@@ -309,7 +309,7 @@ def _closest_face(px, py, pz, fp, ip, face):
     return best
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve_fit(dim, nsph, use_face, nb_pos, nb_r, face, roots, centres):
     """Sphere(s) externally tangent to nsph spheres (+ one face if use_face), dim = 2 or 3.
 
@@ -417,7 +417,7 @@ def _solve_fit(dim, nsph, use_face, nb_pos, nb_r, face, roots, centres):
     return nroots
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _fit_phase(pos, rad, nxt, head, n, fails, fp, ip, state):
     """Phase 2 (gap filling).  Returns (n, fails, done)."""
     cap = rad.shape[0]

@@ -26,7 +26,7 @@ from engine.laws.elastic_wall import (
 BOND_PI = 3.1415926536
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bonded_wall_forces(pos, pos0, rad, slots, origin, origin0, k, two_d, force, wall_force):
     for c in range(slots.shape[0]):
         p = slots[c]
@@ -37,7 +37,7 @@ def bonded_wall_forces(pos, pos0, rad, slots, origin, origin0, k, two_d, force, 
             wall_force[a] += f
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def bonded_wall_response(pos, pos0, rad, slots, origin, origin0, k, two_d):
     """(sum of k_b, total force of the bonds on the particles)."""
     stiff = 0.0
@@ -51,7 +51,7 @@ def bonded_wall_response(pos, pos0, rad, slots, origin, origin0, k, two_d):
     return stiff, fout
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def servo_bonded_wall(pos, pos0, rad, slots, cand, origin, origin0, normal, k, two_d, target):
     """ESyS applyForceToWall on a bonded wall group: K = sum of bond stiffnesses plus touching
     elastic ones, computed once; then at most 10 moves of (target + F_g) . F^ / K along F^,

@@ -41,7 +41,7 @@ KR, KS, KB, KT, MAX_N, MAX_S, MAX_T, MAX_B = range(8)
 N_FORCE, SH_FORCE, T_MOMENT, B_MOMENT = range(4)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _signed_angle(s, c):
     """ESyS calc_angle: acos(c) with the sign of s (0 when |c| >= 1 or s == 0)."""
     if s == 0.0 or c >= 1.0 or c <= -1.0:
@@ -50,7 +50,7 @@ def _signed_angle(s, c):
     return a if s > 0.0 else -a
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx, force,
                         torque):
     for b in range(s1.shape[0]):
@@ -161,7 +161,7 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         torque[j, 2] += t2z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def brittle_beam_broken(const, state, truncated, beta1, beta2):
     n = state.shape[0]
     out = np.zeros(n, np.bool_)
@@ -172,7 +172,7 @@ def brittle_beam_broken(const, state, truncated, beta1, beta2):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def brittle_beam_energy(const, state):
     e = 0.0
     for b in range(state.shape[0]):

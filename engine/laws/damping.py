@@ -21,7 +21,7 @@ from engine.laws.base import Context, check_name, check_positive
 TOLERANCE = 1e-3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def damping_forces(vel, force, inv_mass, visc, dt, max_iter, tol):
     """Adds -visc m v_rel to force (force and velocity may equally be torque and angular velocity,
     with inv_mass the inverse moment of inertia). ESyS's loop: iterate while |dv|^4 > tol^4 and

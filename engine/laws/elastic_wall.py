@@ -18,12 +18,12 @@ from engine.laws.base import Context, check_name, check_positive
 PI = 3.141592654  # ESyS's literal for the elastic wall
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wall_stiffness(k: float, r: float, two_d: bool, pi: float = PI) -> float:
     return k if two_d else pi * r * k
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def wall_candidates(pos, origin, normal, reach, exclude):
     """Slots of particles within ``reach`` of the wall plane (either side), except those
     flagged in ``exclude``."""
@@ -41,7 +41,7 @@ def wall_candidates(pos, origin, normal, reach, exclude):
     return out[:m].copy()
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elastic_wall_forces(pos, rad, cand, origin, normal, k, two_d, force, wall_force):
     for c in range(cand.shape[0]):
         p = cand[c]
@@ -55,7 +55,7 @@ def elastic_wall_forces(pos, rad, cand, origin, normal, k, two_d, force, wall_fo
                 wall_force[a] += f * normal[a]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elastic_wall_response(pos, rad, cand, origin, normal, k, two_d):
     """(sum of k_eff of touching particles, total force on the particles) for the servo."""
     stiff = 0.0
@@ -111,7 +111,7 @@ class ElasticWallGroup:
                            self.prms.normalK, ctx.two_d, np.asarray(target, np.float64))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def servo_elastic_wall(pos, rad, cand, origin, normal, k, two_d, target):
     """ESyS applyForceToWall on an elastic wall: move the wall along F^ = target/|target| until
     the particles' push balances ``target``. K = sum of touching k_eff, F_g = force of the

@@ -8,7 +8,7 @@ from numba import njit
 from engine.laws.base import Context, check_finite, check_name
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def gravity_forces(mass, gx, gy, gz, force):
     for p in range(mass.shape[0]):
         force[p, 0] += mass[p] * gx

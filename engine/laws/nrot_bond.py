@@ -22,7 +22,7 @@ K_EFF, BREAK = 0, 1          # constants columns
 DIST, FORCE = 0, 1           # state columns
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def nrot_bond_forces(pos, rad, s1, s2, const, state, periodic_x, lx, force):
     for b in range(s1.shape[0]):
         i = s1[b]

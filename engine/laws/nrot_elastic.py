@@ -19,7 +19,7 @@ from engine.neighbours import min_image
 SCALE_NONE, SCALE_HALF, SCALE_QUARTER, SCALE_INVERSE = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def scaled_stiffness(k: float, rsum: float, mode: int) -> float:
     if mode == 1:
         return k * rsum * 0.5
@@ -30,7 +30,7 @@ def scaled_stiffness(k: float, rsum: float, mode: int) -> float:
     return k
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elastic_pair_forces(pos, rad, pi, pj, k, mode, periodic_x, lx, force):
     """Linear repulsion k_eff (r1 + r2 - d) along the centre line, k_eff = scaled_stiffness."""
     for q in range(pi.shape[0]):

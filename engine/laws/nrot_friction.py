@@ -19,14 +19,14 @@ from engine.laws.base import Context, check_bool, check_name, check_nonneg, chec
 from engine.neighbours import min_image
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def friction_scale(rsum: float, scaling: bool, two_d: bool) -> float:
     if scaling and not two_d:
         return 0.5 * rsum
     return 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, periodic_x, lx,
                          dt, shear, force):
     for q in range(pi.shape[0]):

@@ -40,7 +40,7 @@ from engine.neighbours import min_image
 PI = np.pi
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_scaled,
                         mu_dyn, mu_static, periodic_x, lx, dt, hist, force, torque):
     """kn = kn_coef * (r1 + r2) when radius_scaled, else kn_coef (likewise ks)."""

@@ -60,7 +60,7 @@ from engine.laws.elastic_wall import wall_stiffness
 
 
 # ---------------------------------------------------------------- geometry kernels
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def tri_project(x, y, z, nodes, tris, normals, t):
     """(x projects into triangle t, signed distance along its normal)."""
     a = tris[t, 0]
@@ -88,7 +88,7 @@ def tri_project(x, y, z, nodes, tris, normals, t):
     return inside, dist
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def line_dist(x, y, z, nodes, i, j):
     """(x projects strictly inside segment i-j, perpendicular distance, unit vector from the
     line to x) as ESyS AEdge::dist / Edge::getDirectionFromPoint."""
@@ -116,7 +116,7 @@ def line_dist(x, y, z, nodes, i, j):
     return inside, dist, r0, r1, r2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def point_dist(x, y, z, nodes, i):
     d0 = x - nodes[i, 0]
     d1 = y - nodes[i, 1]
@@ -124,7 +124,7 @@ def point_dist(x, y, z, nodes, i):
     return np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def segment_sep(x, y, z, nodes, i, j):
     """ESyS AEdge::sep: distance to the segment, endpoints included."""
     inside, dist, _, _, _ = line_dist(x, y, z, nodes, i, j)
@@ -133,7 +133,7 @@ def segment_sep(x, y, z, nodes, i, j):
     return min(point_dist(x, y, z, nodes, i), point_dist(x, y, z, nodes, j))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def triangle_sep(x, y, z, nodes, tris, normals, t):
     """ESyS Triangle::sep (used only to choose candidates)."""
     inside, dist = tri_project(x, y, z, nodes, tris, normals, t)
@@ -155,7 +155,7 @@ def triangle_sep(x, y, z, nodes, tris, normals, t):
 
 
 # ---------------------------------------------------------------- candidates
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _near_box(pos, p, lo, hi, reach):
     for a in range(3):
         if pos[p, a] < lo[a] - reach or pos[p, a] > hi[a] + reach:
@@ -163,7 +163,7 @@ def _near_box(pos, p, lo, hi, reach):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def triangle_candidates(pos, rad, nodes, tris, normals, alpha):
     """(particle slots, triangles, stored normals) with Triangle::sep < r + alpha; the normal
     is turned to face the particle."""
@@ -206,7 +206,7 @@ def triangle_candidates(pos, rad, nodes, tris, normals, alpha):
     return cp[:m].copy(), ct[:m].copy(), cn[:m].copy()
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def edge_candidates(pos, rad, nodes, edges, alpha):
     n = pos.shape[0]
     rmax = rad.max() if n else 0.0
@@ -239,7 +239,7 @@ def edge_candidates(pos, rad, nodes, edges, alpha):
     return cp[:m].copy(), ce[:m].copy()
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def corner_candidates(pos, rad, nodes, alpha):
     n = pos.shape[0]
     cap = 16
@@ -263,7 +263,7 @@ def corner_candidates(pos, rad, nodes, alpha):
 
 
 # ---------------------------------------------------------------- forces
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _add(force, p, mesh_force, tri_force, t, f0, f1, f2, share):
     force[p, 0] += f0
     force[p, 1] += f1
@@ -276,7 +276,7 @@ def _add(force, p, mesh_force, tri_force, t, f0, f1, f2, share):
     tri_force[t, 2] -= share * f2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def trimesh_forces(pos, rad, nodes, tris, normals, edges, edge_tris, corner_start, corner_tris,
                    tc_p, tc_t, tc_n, ec_p, ec_e, cc_p, cc_c, k, two_d,
                    force, mesh_force, tri_force):
