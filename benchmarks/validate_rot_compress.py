@@ -22,8 +22,15 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from engine import (Domain, FrictionPrms, LinDampingPrms, NRotElasticWallPrms,  # noqa: E402
-                    RotDampingPrms, Simulation, WallLoader)
+from engine import (  # noqa: E402
+    Domain,
+    FrictionPrms,
+    LinDampingPrms,
+    NRotElasticWallPrms,
+    RotDampingPrms,
+    Simulation,
+    WallLoader,
+)
 from engine.compat.snapshot import read_snapshot  # noqa: E402
 from engine.laws.brittle_beam import BrittleBeamPrms  # noqa: E402
 
