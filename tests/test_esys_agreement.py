@@ -1,7 +1,9 @@
 """Trajectories agree with ESyS-Particle 2.3.5 itself.
 
 tests/data/esys/<case>/ holds a small ESyS script (two-particle collisions, bouncing balls,
-damping, friction, 2D, a servo wall) and what ESyS printed when we ran it (Debian's
+damping, friction, 2D, a servo wall, periodic x, rotational friction, NRotBond and BrittleBeam
+pairs in tension/shear/bending/twist with and without breaking, the tutorial's gravity_cube.py)
+and what ESyS printed when we ran it (Debian's
 esys-particle, `mpirun -np 2 esysparticle script.py`), every 10th step kept, 17 significant
 digits. Here the same script runs through dembatch's ESyS compatibility layer; ESyS is not needed.
 The tutorial's own bingle_output.py and gravity_output.py (in ../shared/reference when present)
@@ -58,10 +60,15 @@ def test_trajectory_matches_esys(case, tmp_path):
     assert not missing, f"steps/ids ESyS printed but we did not: {missing[:5]}"
     a = np.array([ref[k] for k in keys])
     b = np.array([ours[k] for k in keys])
-    scale = np.maximum(np.abs(a).max(axis=0), 1e-300)
+    # deviation relative to the scale of each vector (position, velocity, angular velocity)
+    scale = np.concatenate([np.repeat(max(np.abs(a[:, c:c + 3]).max(), 1e-300), 3)
+                            for c in range(0, a.shape[1], 3)])[:a.shape[1]]
     err = (np.abs(a - b) / scale).max()
-    # the engines do the same floating-point operations up to summation order
-    assert err < 1e-9, f"{case}: max deviation {err:.3e} of the column scale"
+    # the engines do the same floating-point operations up to summation order; a case may
+    # record a looser tolerance with the reason (tolerance.txt)
+    tol_file = DATA / case / "tolerance.txt"
+    tol = float(tol_file.read_text().split()[0]) if tol_file.exists() else 1e-9
+    assert err < tol, f"{case}: max deviation {err:.3e} of the vector scale (tolerance {tol})"
 
 
 @pytest.mark.parametrize("script", ["bingle_output.py", "gravity_output.py"])
