@@ -15,6 +15,7 @@ import contextlib
 import gzip
 import io
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +40,9 @@ def _rows(text: str) -> dict[tuple[int, int], np.ndarray]:
 
 
 def _run(script: Path, cwd: Path) -> str:
+    for extra in script.parent.iterdir():  # input files the script reads (meshes, .geo)
+        if extra.suffix in (".msh", ".geo"):
+            shutil.copy(extra, cwd)
     buf = io.StringIO()
     old = os.getcwd()
     os.chdir(cwd)

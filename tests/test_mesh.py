@@ -11,7 +11,10 @@ from engine import Domain, NRotElasticWallPrms, Simulation
 from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
 from engine.mesh import TriMesh, add_mesh, read_msh
 
-PI = 3.141592654  # ESyS's literal in ETriangle/EEdge/ECornerInteraction
+# Mesh contacts: k_eff = r k in 3D, measured on ESyS-Particle 2.3.5 (the source reads pi r k;
+# the Debian binary has no pi: tests/data/esys/j_drop_mesh_* replay ESyS's trajectories)
+PI = 1.0
+WALL_PI = 3.141592654
 K = 1e4
 R = 0.5
 
@@ -174,13 +177,14 @@ def test_add_mesh_and_prms_validation(floor_path):
 
 # ------------------------------------------------------------------ forces
 def test_face_contact_matches_planar_wall(floor_path):
-    """Inside one triangle the mesh is the elastic wall: the same pi r k (r - d) law."""
+    """Inside one triangle the mesh is an elastic wall: r k (r - d) for the mesh equals the
+    planar wall's pi r k' (r - d) with k' = k / pi."""
     start = [-2.0, 0.45, 1.5]
     sim, _ = make_sim(floor_path, start, vel=[[0.3, -0.5, 0.2]])
     wsim = Simulation(Domain((-20, -20, -20), (20, 20, 20)), 2.5, 0.1, 1e-4)
     wsim.add_particles(pos=[start], rad=[R], mass=[1.0], vel=[[0.3, -0.5, 0.2]])
     wsim.add_wall("floor", (0, 0, 0), (0, 1, 0))
-    wsim.add_interaction(NRotElasticWallPrms("floor_wall", "floor", K))
+    wsim.add_interaction(NRotElasticWallPrms("floor_wall", "floor", K / WALL_PI))
     sim.run(1)
     wsim.run(1)
     np.testing.assert_allclose(sim.particles.force[0], [0, k_eff() * 0.05, 0], rtol=1e-12)

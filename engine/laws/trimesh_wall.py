@@ -18,7 +18,10 @@ is, per particle, the side the particle was on at the last rebuild; the vertex o
 Fig. 3.5) only fixes ``TriMesh.normals``.
 
 Forces, every step, in the order triangles, edges, corners (TriMesh_PIS_NE::calcForces), with
-k_eff = pi r normalK in 3D (pi = 3.141592654), normalK in 2D:
+k_eff = r normalK in 3D, normalK in 2D (measured on ESyS-Particle 2.3.5's Debian binary, whose
+mesh contacts have no pi factor although the 2.3.5 source reads pi r normalK; drops onto faces,
+interior and boundary edges and a boundary corner agree bit for bit, tests/data/esys/j_*; a
+particle exactly above an interior node gets one more k_eff contribution in ESyS than here):
   * triangle (ETriangleInteraction::calcForces): if x projects into the triangle (local
     coordinates a, b >= 0, a + b <= 1, inclusive) and pdist = ((x - v0) . n)(n . m) < r, where m is
     the stored normal: F = k_eff (r - pdist) m. pdist may be negative (a particle pushed past the
@@ -57,6 +60,10 @@ from numba import njit
 
 from engine.laws.base import check_name, check_positive
 from engine.laws.elastic_wall import wall_stiffness
+
+# Measured on ESyS-Particle 2.3.5 (Debian): mesh contacts have k_eff = r normalK in 3D, without
+# the pi of the planar wall (the source reads pi r normalK). See docs/conventions.md.
+MESH_PI = 1.0
 
 
 # ---------------------------------------------------------------- geometry kernels
@@ -292,7 +299,7 @@ def trimesh_forces(pos, rad, nodes, tris, normals, edges, edge_tris, corner_star
                         + normals[t, 2] * tc_n[c, 2])
         r = rad[p]
         if pdist < r:
-            f = wall_stiffness(k, r, two_d) * (r - pdist)
+            f = wall_stiffness(k, r, two_d, MESH_PI) * (r - pdist)
             _add(force, p, mesh_force, tri_force, t, f * tc_n[c, 0], f * tc_n[c, 1],
                  f * tc_n[c, 2], 1.0)
     # edges: only where neither adjacent triangle has the particle over it
@@ -312,7 +319,7 @@ def trimesh_forces(pos, rad, nodes, tris, normals, edges, edge_tris, corner_star
         inside, dist, u0, u1, u2 = line_dist(x, y, z, nodes, edges[e, 0], edges[e, 1])
         r = rad[p]
         if inside and dist < r and dist > 0.0:
-            f = wall_stiffness(k, r, two_d) * (r - dist)
+            f = wall_stiffness(k, r, two_d, MESH_PI) * (r - dist)
             t0 = edge_tris[e, 0]
             t1 = edge_tris[e, 1]
             if t0 >= 0 and t1 >= 0:
@@ -338,7 +345,7 @@ def trimesh_forces(pos, rad, nodes, tris, normals, edges, edge_tris, corner_star
         sep = point_dist(x, y, z, nodes, v)
         r = rad[p]
         if sep < r and sep > 0.0:
-            f = wall_stiffness(k, r, two_d) * (r - sep) / sep
+            f = wall_stiffness(k, r, two_d, MESH_PI) * (r - sep) / sep
             f0 = f * (x - nodes[v, 0])
             f1 = f * (y - nodes[v, 1])
             f2 = f * (z - nodes[v, 2])
