@@ -7,8 +7,8 @@ ESYS_RUN_DIR holds what `SNAP=50000 mpirun -np 2 esysparticle rot_compress.py` w
 (snapshot_t=0_1.txt, out_Force.dat, out_Position.dat, nbonds.dat). Prints Young's modulus
 (least squares on the pre-peak branch between 10 % and 50 % of the peak stress), the UCS (peak
 stress) and the strain at the peak for both engines, the bond counts, and the run time.
-Stress = mean of the two wall forces / (10 x 10 sample cross-section); strain = shortening /
-initial height 20 (the tutorial's make_stress_strain.py convention).
+Stress and strain as the tutorial's make_stress_strain.py computes them: stress =
+(F_bottom - F_top) / 100, strain = 1 - (Y_top - Y_bottom) / 20.
 """
 from __future__ import annotations
 
@@ -37,8 +37,8 @@ from engine.laws.brittle_beam import BrittleBeamPrms  # noqa: E402
 
 def stress_strain(position: np.ndarray, force: np.ndarray, area=100.0, height=20.0):
     """Rows: bottom wall (x y z), top wall (x y z)."""
-    strain = ((position[:, 1] - position[0, 1]) - (position[:, 4] - position[0, 4])) / height
-    stress = 0.5 * (force[:, 1] - force[:, 4]) / area
+    strain = 1.0 - (position[:, 4] - position[:, 1]) / height
+    stress = (force[:, 1] - force[:, 4]) / area
     return strain, stress
 
 
