@@ -11,8 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
-from engine.compat.fieldsavers import (InteractionScalarFieldSaverPrms,
-                                       ParticleScalarFieldSaverPrms, WallVectorFieldSaverPrms)
+from engine.compat.fieldsavers import (
+    InteractionScalarFieldSaverPrms,
+    ParticleScalarFieldSaverPrms,
+    WallVectorFieldSaverPrms,
+)
 from engine.compat.snapshot import read_snapshot
 
 DATA = Path(__file__).parent / "data" / "esys_replay"
