@@ -5,7 +5,8 @@ timeStepIncr). A saver pairs a quantity (a function of the simulation returning 
 Quantities (ESyS field names):
   particle scalars  e_kin (= e_kin_linear + e_kin_rot), e_kin_linear = sum 1/2 m v^2,
                     e_kin_rot = sum 1/2 I w^2 (RotSphere)
-  interaction       count (bonds in a bond group; touching pairs in a pair group),
+  interaction       count (bonds in a bond group; interactions in an elastic group, touching
+                    pairs in a frictional one),
   scalars           potential_energy (bond groups: the law's; pair groups: 1/2 k_eff overlap^2
                     for the elastic part)
   wall vectors      Position (origin), Force (force on the particles), 3 values per wall
@@ -58,8 +59,12 @@ PARTICLE_SCALARS = {
 
 
 def interaction_count(sim, group) -> float:
+    """ESyS "count": bonds in a bond group; interactions (Verlet pairs not excluded) in an
+    elastic group; touching pairs in a frictional group."""
     if hasattr(group, "n") and group.category == "bond":
         return float(group.n)
+    if hasattr(group, "keys") and getattr(group.prms, "history_width", 1) == 0:
+        return float(group.keys.shape[0])
     if hasattr(group, "pi"):
         p = sim.particles
         d = p.pos[group.pi] - p.pos[group.pj]

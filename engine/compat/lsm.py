@@ -33,7 +33,7 @@ from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.laws.nrot_bond import NRotBondPrms
 from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
 from engine.mesh import add_mesh, read_msh
-from engine.particles import ESYS_PI, PARTICLE_TYPES
+from engine.particles import PARTICLE_TYPES
 from engine.simulation import Simulation
 
 
@@ -374,7 +374,7 @@ class LsmMpi:
                              bool(geo["periodic"][0]))
         sim = self._engine()
         r = geo["rad"]
-        mass = (ESYS_PI * r * r) if geo["dim"] == "2D" else (4.0 / 3.0) * ESYS_PI * r ** 3
+        mass = (np.pi * r * r) if geo["dim"] == "2D" else (4.0 / 3.0) * np.pi * r ** 3
         sim.add_particles(geo["pos"], r, mass=mass, ids=geo["id"], tags=geo["tag"])
         if geo["bond_id1"].shape[0]:
             sim.add_connections(geo["bond_id1"], geo["bond_id2"], geo["bond_tag"])
