@@ -109,3 +109,26 @@ def test_tutorial_scripts_run(script, tmp_path):
     assert 4600 < n < 5900  # ESyS packs 5167 particles in this box
     snap = tmp_path / "slope_data_t=300_1.txt"
     assert int(snap.read_text().split("\n", 1)[0]) == n
+
+
+@pytest.mark.parametrize("script, helpers, outputs", [
+    ("rot_compress.py", ["WallLoader.py"], ["nbonds.dat", "ekin.dat", "epot.dat",
+                                            "out_Position.dat", "out_Force.dat"]),
+    ("hopper_flow.py", ["floorMesh.msh"], ["flow_data_t=200_1.txt"]),
+    ("shearcell.py", ["WallLoader.py", "ServoWallLoader.py"], ["ekin.dat", "out_Position.dat",
+                                                               "out_Force.dat"]),
+])
+def test_bonded_mesh_and_servo_tutorial_scripts_run(script, helpers, outputs, tmp_path):
+    if not (TUTORIAL / script).exists():
+        pytest.skip(f"{script} not found in {TUTORIAL}")
+    import shutil
+    for f in [script, *helpers]:
+        shutil.copy(TUTORIAL / f, tmp_path)
+    r = dembatch("esys", script, cwd=tmp_path, env={"NSTEPS": "200"})
+    assert r.returncode == 0, r.stderr
+    for f in outputs:
+        assert (tmp_path / f).stat().st_size > 0, f
+    if script == "rot_compress.py":
+        lines = (tmp_path / "nbonds.dat").read_text().splitlines()
+        assert len(lines) == 201 and float(lines[0]) > 2000      # ~2400 brittle bonds
+        assert (tmp_path / "out_Position.dat").read_text().count("\n") == 21
