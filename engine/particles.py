@@ -101,7 +101,8 @@ class Particles:
             setattr(self, f, np.ascontiguousarray(np.concatenate([getattr(self, f), v])))
 
     def keep(self, mask: np.ndarray) -> None:
-        """Keep only the slots where ``mask`` is True (used to remove particles)."""
+        """Keep only the slots where ``mask`` is True (used to remove particles); an index
+        array instead reorders."""
         for f in self.all_fields():
             setattr(self, f, np.ascontiguousarray(getattr(self, f)[mask]))
 

@@ -99,17 +99,45 @@ def wall_vector(sim, walls: list[str], field: str) -> np.ndarray:
     return np.concatenate(out)
 
 
-class Saver:
-    """Evaluates ``quantity(sim)`` at the scheduled steps and hands it to ``sink.write``."""
+def make_quantity(spec: dict):
+    """The function sim -> value for a saver spec: {"kind": "particle_scalar", "field": ...},
+    {"kind": "interaction_scalar", "group": name, "field": ...} or
+    {"kind": "wall_vector", "walls": [names], "field": "Position" | "Force"}."""
+    kind, field = spec.get("kind"), spec.get("field")
+    if kind == "particle_scalar":
+        if field not in PARTICLE_SCALARS:
+            raise ValueError(f"particle scalar field must be one of "
+                             f"{', '.join(PARTICLE_SCALARS)}, got {field!r}")
+        return PARTICLE_SCALARS[field]
+    if kind == "interaction_scalar":
+        if field not in INTERACTION_SCALARS:
+            raise ValueError(f"interaction scalar field must be one of "
+                             f"{', '.join(INTERACTION_SCALARS)}, got {field!r}")
+        fn, name = INTERACTION_SCALARS[field], spec["group"]
+        return lambda sim: fn(sim, sim.group(name))
+    if kind == "wall_vector":
+        walls = list(spec["walls"])
+        return lambda sim: wall_vector(sim, walls, field)
+    raise ValueError(f"unknown saver kind {kind!r}")
 
-    def __init__(self, name: str, quantity, schedule: Schedule, sink):
+
+def quantity_width(sim, spec: dict) -> int:
+    return 3 * len(spec["walls"]) if spec["kind"] == "wall_vector" else 1
+
+
+class Saver:
+    """Evaluates the quantity of ``spec`` at the scheduled steps and hands it to
+    ``sink.write(step, value)``. ``name`` names the series (e.g. the ESyS file name)."""
+
+    def __init__(self, name: str, spec: dict, schedule: Schedule, sink):
         self.name = name
-        self.quantity = quantity
+        self.spec = dict(spec)
+        self.quantity = make_quantity(spec)
         self.schedule = schedule
         self.sink = sink
 
     def on_step(self, sim) -> None:
-        if self.schedule.due(sim.step):
+        if self.sink is not None and self.schedule.due(sim.step):
             self.sink.write(sim.step, self.quantity(sim))
 
     def close(self) -> None:

@@ -176,6 +176,11 @@ class Simulation:
             mass = rad ** 3
         self.particles.append(ids, pos, rad, mass, tag=tags, vel=vel, angvel=angvel,
                               inertia=inertia)
+        ids_now = self.particles.id
+        if ids_now.shape[0] > 1 and np.any(ids_now[1:] < ids_now[:-1]):
+            # slots are kept in id order: summation orders, and so results, then depend only on
+            # the particles, not on the order they were created in (checkpoints rely on it)
+            self.particles.keep(np.argsort(ids_now, kind="stable"))
         self._needs_rebuild = True
 
     def add_wall(self, name: str, origin, normal):

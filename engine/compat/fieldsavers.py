@@ -13,7 +13,7 @@ import weakref
 from dataclasses import dataclass
 
 from engine.compat import unsupported
-from engine.savers import INTERACTION_SCALARS, PARTICLE_SCALARS, Saver, Schedule, wall_vector
+from engine.savers import INTERACTION_SCALARS, PARTICLE_SCALARS, Saver, Schedule
 
 _open_sinks: "weakref.WeakSet[TextSink]" = weakref.WeakSet()
 
@@ -81,10 +81,10 @@ class ParticleScalarFieldSaverPrms(_SaverPrms):
         if self.fileFormat not in ("SUM", "MAX"):
             raise unsupported(f"ParticleScalarFieldSaverPrms fileFormat={self.fileFormat!r}",
                               "supported: SUM")
-        q = PARTICLE_SCALARS[self.fieldName]
         if self.fileFormat == "MAX":
             raise unsupported("ParticleScalarFieldSaverPrms fileFormat='MAX'")
-        return Saver(self.fieldName, q, self.schedule(), TextSink(self.fileName, _g))
+        spec = {"kind": "particle_scalar", "field": self.fieldName}
+        return Saver(self.fileName, spec, self.schedule(), TextSink(self.fileName, _g))
 
 
 @dataclass(frozen=True)
@@ -108,11 +108,11 @@ class InteractionScalarFieldSaverPrms:
         if self.fileFormat != "SUM":
             raise unsupported(f"InteractionScalarFieldSaverPrms fileFormat={self.fileFormat!r}",
                               "supported: SUM")
-        fn = INTERACTION_SCALARS[self.fieldName]
         if self.fieldName == "potential_energy" and group.category != "bond":
             raise unsupported(f"InteractionScalarFieldSaverPrms potential_energy of "
                               f"{type(group.prms).__name__}", "supported for bonded groups")
-        return Saver(self.fieldName, lambda s: fn(s, group),
+        spec = {"kind": "interaction_scalar", "group": group.name, "field": self.fieldName}
+        return Saver(self.fileName, spec,
                      Schedule(self.beginTimeStep, self.endTimeStep, self.timeStepIncr),
                      TextSink(self.fileName, _e10))
 
@@ -140,8 +140,8 @@ class WallVectorFieldSaverPrms:
         if self.fileFormat != "RAW_SERIES":
             raise unsupported(f"WallVectorFieldSaverPrms fileFormat={self.fileFormat!r}",
                               "supported: RAW_SERIES")
-        field = self.fieldName
-        return Saver(field, lambda s: wall_vector(s, walls, field),
+        spec = {"kind": "wall_vector", "walls": walls, "field": self.fieldName}
+        return Saver(self.fileName, spec,
                      Schedule(self.beginTimeStep, self.endTimeStep, self.timeStepIncr),
                      TextSink(self.fileName, _wall_row))
 

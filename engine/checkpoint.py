@@ -1,0 +1,296 @@
+"""HDF5 restart checkpoints: the complete state of a Simulation in one file, global and ordered
+by particle id (so it does not depend on how work was split), written atomically.
+
+``save_checkpoint(sim, path)`` writes ``path.tmp``, flushes and fsyncs it, then renames it over
+``path``. ``load_checkpoint(path)`` rebuilds a Simulation that continues bit for bit as the
+original would have. What is saved (layout in docs/checkpoint-format.md):
+particles (every field), the Verlet list and its schedule (positions at the last rebuild),
+every interaction group with its parameters, per-pair histories keyed by particle ids, bonds
+with their constants and last forces, exclusions, walls, meshes, native loaders (WallLoader,
+ServoWallLoader) with their counters, saver specifications and schedules, step, time and dt.
+Python runnables (user callbacks) are not saved: the caller adds them again after loading.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+
+import h5py
+import numpy as np
+
+from engine import __version__
+from engine.domain import Domain
+from engine.loaders import ServoWallLoader, WallLoader
+from engine.savers import Saver, Schedule
+from engine.simulation import Simulation
+
+FORMAT = "dembatch-checkpoint"
+FORMAT_VERSION = 1
+
+#: group attributes that hold particle slots; stored as particle ids
+SLOT_FIELDS = {"pi", "pj", "candidates", "slots", "s1", "s2", "tri_p", "edge_p", "corner_p"}
+#: group attributes that are references or derived, not state
+SKIP_FIELDS = {"prms", "name", "wall", "mesh", "mesh_name", "excluders", "quantity"}
+
+
+class CheckpointError(ValueError):
+    """A checkpoint file that cannot be loaded; the message names the file and the problem."""
+
+
+def _prms_classes() -> dict:
+    from engine import laws
+    from engine.laws.brittle_beam import BrittleBeamPrms
+    from engine.laws.nrot_bond import NRotBondPrms
+    from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
+    classes = {name: getattr(laws, name) for name in laws.__all__
+               if name.endswith("Prms")}
+    for c in (BrittleBeamPrms, NRotBondPrms, NRotElasticTriMeshPrms):
+        classes[c.__name__] = c
+    return classes
+
+
+def _prms_json(prms) -> str:
+    return json.dumps({"class": type(prms).__name__, "fields": dataclasses.asdict(prms)})
+
+
+def _all_groups(sim):
+    return sim.wall_groups + sim.pair_groups + sim.bond_groups + sim.body_groups + \
+        sim.damping_groups
+
+
+def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict | None = None):
+    """Write the whole state of ``sim`` to ``path`` (HDF5), atomically."""
+    path = str(path)
+    tmp = path + ".tmp"
+    p = sim.particles
+    order = np.argsort(p.id, kind="stable")
+    if not np.array_equal(order, np.arange(p.n)):
+        raise RuntimeError("internal: particle slots are not in id order")
+    ids = p.id
+    with h5py.File(tmp, "w") as f:
+        f.attrs.update({"format": FORMAT, "format_version": FORMAT_VERSION,
+                        "engine_version": __version__, "scenario": scenario,
+                        "step": sim.step, "time": sim.time, "dt": sim.dt,
+                        "particle_type": sim.particle_type, "started": sim.started,
+                        "needs_rebuild": sim._needs_rebuild, "n_removed": sim.n_removed,
+                        "meta": json.dumps(meta or {}), "rng": "none (the engine draws no "
+                        "random numbers during a run)"})
+        d = f.create_group("domain")
+        d.attrs.update({"lo": sim.domain.lo, "hi": sim.domain.hi,
+                        "periodic_x": sim.domain.periodic_x, "two_d": sim.domain.two_d})
+        nb = f.create_group("neighbours")
+        nb.attrs.update({"grid_spacing": sim.neighbours.grid_spacing,
+                         "verlet_dist": sim.neighbours.verlet_dist,
+                         "n_builds": sim.neighbours.n_builds})
+        nb.create_dataset("pair_id1", data=ids[sim.neighbours.pair_i])
+        nb.create_dataset("pair_id2", data=ids[sim.neighbours.pair_j])
+        pg = f.create_group("particles")
+        for field in p.all_fields():
+            pg.create_dataset(field, data=getattr(p, field))
+        wg = f.create_group("walls")
+        for k, (name, w) in enumerate(sim.walls.items()):
+            g = wg.create_group(f"{k:03d}")
+            g.attrs["name"] = name
+            for a in ("origin", "origin0", "normal", "force", "velocity"):
+                g.create_dataset(a, data=getattr(w, a))
+        mg = f.create_group("meshes")
+        for k, (name, m) in enumerate(sim.meshes.items()):
+            g = mg.create_group(f"{k:03d}")
+            g.attrs["name"] = name
+            for a, v in vars(m).items():
+                if isinstance(v, np.ndarray):
+                    g.create_dataset(a, data=v)
+        c = f.create_group("connections")
+        for a, v in zip(("id1", "id2", "tag"), sim.connections):
+            c.create_dataset(a, data=v)
+        gg = f.create_group("groups")
+        for k, grp in enumerate(_all_groups(sim)):
+            prms = grp.prms if hasattr(grp, "prms") else grp
+            g = gg.create_group(f"{k:03d}")
+            g.attrs["prms"] = _prms_json(prms)
+            g.attrs["excluders"] = json.dumps([e.name for e in getattr(grp, "excluders", [])])
+            if grp is prms:
+                continue
+            scalars = {}
+            for a, v in vars(grp).items():
+                if a in SKIP_FIELDS:
+                    continue
+                if isinstance(v, np.ndarray):
+                    data = np.where(v >= 0, ids[np.clip(v, 0, max(p.n - 1, 0))], -1) \
+                        if a in SLOT_FIELDS and p.n else v
+                    g.create_dataset(a, data=data)
+                elif v is None or isinstance(v, (bool, int, float, str)):
+                    scalars[a] = v
+            g.attrs["scalars"] = json.dumps(scalars)
+        lg = f.create_group("loaders")
+        for where, items in (("pre", sim.pre_step), ("post", sim.post_step)):
+            for k, r in enumerate(items):
+                g = lg.create_group(f"{where}_{k:03d}")
+                if isinstance(r, WallLoader):
+                    spec = {"type": "WallLoader", "wall": r.wall.name,
+                            "velocity": r.velocity.tolist(), "start": r.start_time,
+                            "ramp": r.ramp_time, "calls": r.calls}
+                elif isinstance(r, ServoWallLoader):
+                    spec = {"type": "ServoWallLoader", "group": r.group_name,
+                            "force": r.force.tolist(), "start": r.start_time,
+                            "ramp": r.ramp_time, "calls": r.calls}
+                else:
+                    spec = {"type": "python", "repr": repr(r)[:200]}
+                g.attrs["spec"] = json.dumps(spec)
+        sg = f.create_group("savers")
+        for k, s in enumerate(sim.savers):
+            g = sg.create_group(f"{k:03d}")
+            if isinstance(s, Saver):
+                sch = s.schedule
+                g.attrs["spec"] = json.dumps({"name": s.name, "spec": s.spec, "schedule": [
+                    sch.begin, sch.end, sch.incr]})
+            else:
+                g.attrs["spec"] = json.dumps({"name": type(s).__name__, "spec": None})
+        f.flush()
+        os.fsync(f.id.get_vfd_handle())
+    os.replace(tmp, path)
+    dfd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
+    try:
+        os.fsync(dfd)
+    finally:
+        os.close(dfd)
+
+
+def _need(f, path, key):
+    if key not in f:
+        raise CheckpointError(f"{path}: checkpoint is missing {key!r} (truncated or not a "
+                              f"dembatch checkpoint)")
+    return f[key]
+
+
+def load_checkpoint(path: str, scenario: str | None = None) -> Simulation:
+    """Rebuild the Simulation saved in ``path``. Raises CheckpointError (one line naming the
+    file) for a corrupt or truncated file, a newer format version, missing datasets or, when
+    ``scenario`` is given, a checkpoint of another scenario. Savers come back without sinks
+    (``sim.savers[k].sink is None``): attach them, e.g. with engine.series.attach."""
+    path = str(path)
+    try:
+        f = h5py.File(path, "r")
+    except (OSError, ValueError) as exc:
+        raise CheckpointError(f"{path}: not a readable HDF5 checkpoint ({exc})") from None
+    try:
+        with f:
+            return _load(f, path, scenario)
+    except CheckpointError:
+        raise
+    except (KeyError, ValueError, TypeError, OSError) as exc:
+        raise CheckpointError(f"{path}: damaged checkpoint ({type(exc).__name__}: {exc})") \
+            from None
+
+
+def _load(f, path, scenario):
+    if f.attrs.get("format") != FORMAT:
+        raise CheckpointError(f"{path}: not a dembatch checkpoint (format "
+                              f"{f.attrs.get('format')!r})")
+    version = int(f.attrs.get("format_version", -1))
+    if version > FORMAT_VERSION:
+        raise CheckpointError(f"{path}: checkpoint format version {version} is newer than this "
+                              f"dembatch reads ({FORMAT_VERSION}); upgrade dembatch")
+    if version < 1:
+        raise CheckpointError(f"{path}: unknown checkpoint format version {version}")
+    if scenario is not None and f.attrs.get("scenario") != scenario:
+        raise CheckpointError(f"{path}: checkpoint of scenario {f.attrs.get('scenario')!r}, "
+                              f"expected {scenario!r}")
+    for key in ("domain", "neighbours", "particles", "walls", "meshes", "connections",
+                "groups", "loaders", "savers"):
+        _need(f, path, key)
+    d = f["domain"].attrs
+    domain = Domain(tuple(d["lo"]), tuple(d["hi"]), periodic_x=bool(d["periodic_x"]),
+                    two_d=bool(d["two_d"]))
+    nba = f["neighbours"].attrs
+    sim = Simulation(domain, float(nba["grid_spacing"]), float(nba["verlet_dist"]),
+                     float(f.attrs["dt"]), str(f.attrs["particle_type"]))
+    p = sim.particles
+    for field in p.all_fields():
+        arr = _need(f, path, f"particles/{field}")[()]
+        setattr(p, field, np.ascontiguousarray(arr))
+    n = p.n
+    for field in p.all_fields():
+        if getattr(p, field).shape[0] != n:
+            raise CheckpointError(f"{path}: particles/{field} has {getattr(p, field).shape[0]} "
+                                  f"rows, expected {n}")
+    slot_of = {int(i): k for k, i in enumerate(p.id)}
+
+    def to_slots(a):
+        return np.array([slot_of.get(int(i), -1) if i >= 0 else -1 for i in a], dtype=np.int64) \
+            if a.shape[0] < 64 else _vector_slots(p.id, a)
+
+    for k in sorted(f["walls"]):
+        g = f["walls"][k]
+        w = sim.add_wall(str(g.attrs["name"]), g["origin"][()], g["normal"][()])
+        for a in ("origin", "origin0", "normal", "force", "velocity"):
+            setattr(w, a, np.array(g[a][()], dtype=np.float64))
+    from engine.mesh import TriMesh, add_mesh
+    for k in sorted(f["meshes"]):
+        g = f["meshes"][k]
+        m = TriMesh(str(g.attrs["name"]), g["nodes"][()], g["triangles"][()],
+                    node_ids=g["node_ids"][()], tri_ids=g["tri_ids"][()])
+        for a in g:
+            setattr(m, a, np.array(g[a][()]))
+        add_mesh(sim, m)
+    conn = (f["connections/id1"][()], f["connections/id2"][()], f["connections/tag"][()])
+    classes = _prms_classes()
+    sim.connections = tuple(np.zeros(0, np.int64) for _ in range(3))  # bond groups: see below
+    saved_groups = []
+    for k in sorted(f["groups"]):
+        g = f["groups"][k]
+        spec = json.loads(g.attrs["prms"])
+        cls = classes.get(spec["class"])
+        if cls is None:
+            raise CheckpointError(f"{path}: unknown interaction law {spec['class']!r}")
+        prms = cls(**spec["fields"])
+        grp = sim.add_interaction(prms)
+        saved_groups.append((grp, g))
+    sim.connections = tuple(np.asarray(a, np.int64) for a in conn)
+    for grp, g in saved_groups:
+        for name in json.loads(g.attrs["excluders"]):
+            grp.excluders.append(sim.group(name))
+        if grp is getattr(grp, "prms", None) or not hasattr(grp, "prms"):
+            continue
+        for a in g:
+            v = g[a][()]
+            setattr(grp, a, to_slots(v) if a in SLOT_FIELDS else np.ascontiguousarray(v))
+        for a, v in json.loads(g.attrs.get("scalars", "{}")).items():
+            setattr(grp, a, v)
+    nb = sim.neighbours
+    nb.pair_i = to_slots(f["neighbours/pair_id1"][()])
+    nb.pair_j = to_slots(f["neighbours/pair_id2"][()])
+    from engine.neighbours import pair_keys
+    nb.keys = pair_keys(nb.pair_i, nb.pair_j, p.id)
+    nb.n_builds = int(nba["n_builds"])
+    for k in sorted(f["loaders"]):
+        spec = json.loads(f["loaders"][k].attrs["spec"])
+        target = sim.pre_step if k.startswith("pre") else sim.post_step
+        if spec["type"] == "WallLoader":
+            r = WallLoader(sim, spec["wall"], spec["velocity"], spec["start"], spec["ramp"])
+        elif spec["type"] == "ServoWallLoader":
+            r = ServoWallLoader(sim, spec["group"], spec["force"], spec["start"], spec["ramp"])
+        else:
+            continue
+        r.calls = int(spec["calls"])
+        target.append(r)
+    for k in sorted(f["savers"]):
+        spec = json.loads(f["savers"][k].attrs["spec"])
+        if spec.get("spec"):
+            b, e, i = spec["schedule"]
+            sim.savers.append(Saver(spec["name"], spec["spec"], Schedule(b, e, i), None))
+    sim.step = int(f.attrs["step"])
+    sim.n_removed = int(f.attrs["n_removed"])
+    sim._started = bool(f.attrs["started"])
+    sim._needs_rebuild = bool(f.attrs["needs_rebuild"])
+    sim.checkpoint_meta = json.loads(f.attrs.get("meta", "{}"))
+    return sim
+
+
+def _vector_slots(ids_sorted: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    where = np.searchsorted(ids_sorted, wanted)
+    where = np.clip(where, 0, max(ids_sorted.shape[0] - 1, 0))
+    ok = (wanted >= 0) & (ids_sorted[where] == wanted) if ids_sorted.shape[0] else \
+        np.zeros(wanted.shape, bool)
+    return np.where(ok, where, -1).astype(np.int64)

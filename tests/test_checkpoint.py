@@ -1,0 +1,114 @@
+"""HDF5 checkpoints: a run of N steps straight and a run of N/2 steps, checkpointed, loaded in
+a NEW process and continued for N/2 more give identical particle arrays and saver series, to
+the bit — for a UCS sample whose bonds break, a 2D periodic sheared cell with bonded walls and a
+servo, and a hopper with a mesh floor whose particles leave the domain. Plus atomic writes and
+the one-line errors for damaged, newer or foreign checkpoints."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+import resume_scenarios as rs  # noqa: E402
+
+from engine.checkpoint import CheckpointError, load_checkpoint, save_checkpoint  # noqa: E402
+from engine.series import SeriesFile, attach  # noqa: E402
+
+N = {"ucs": 3000, "shear2d": 1600, "hopper": 2400}
+
+
+def _straight(name, tmp_path):
+    sim = rs.SCENARIOS[name]()
+    series = SeriesFile(tmp_path / "straight.h5")
+    attach(sim, series)
+    sim.run(N[name])
+    series.close()
+    return sim
+
+
+@pytest.mark.parametrize("name", ["ucs", "shear2d", "hopper"])
+def test_resume_in_new_process_is_bit_exact(name, tmp_path):
+    straight = _straight(name, tmp_path)
+    half = N[name] // 2
+    sim = rs.SCENARIOS[name]()
+    series = SeriesFile(tmp_path / "resumed.h5")
+    attach(sim, series)
+    sim.run(half)
+    series.flush()
+    save_checkpoint(sim, tmp_path / "ckpt.h5", scenario=name)
+    checkpointed_broken = sim.bond_groups[0].n_broken if sim.bond_groups else 0
+    checkpointed_removed = sim.n_removed
+    sim.run(37)               # work after the checkpoint that a crash loses ...
+    series.flush()            # ... with its series rows already on disk
+    series.close()
+    out = tmp_path / "resumed.npz"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    r = subprocess.run([sys.executable, str(Path(rs.__file__)), "resume", str(tmp_path / "ckpt.h5"),
+                        str(tmp_path / "resumed.h5"), str(N[name]), str(out)],
+                       capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, r.stderr
+    got = np.load(out)
+    assert int(got["step"]) == N[name]
+    for f, v in rs.state(straight).items():
+        assert np.array_equal(got[f], v), f"{name}: particles.{f} differs after resume"
+    with h5py.File(tmp_path / "straight.h5") as a, h5py.File(tmp_path / "resumed.h5") as b:
+        assert set(a) == set(b)
+        for k in a:
+            assert np.array_equal(a[k]["step"][()], b[k]["step"][()]), k
+            assert np.array_equal(a[k]["value"][()], b[k]["value"][()]), k
+    # the physics did happen in each model, also after the checkpoint
+    if name == "ucs":
+        assert straight.bond_groups[0].n_broken > checkpointed_broken > 0
+    if name == "hopper":
+        assert straight.n_removed > checkpointed_removed > 0
+    if name == "shear2d":
+        assert straight.walls["bottom"].origin[0] > 0.5
+
+
+def test_checkpoint_write_is_atomic_and_versioned(tmp_path):
+    sim = rs.shear2d()
+    sim.run(5)
+    path = tmp_path / "c.h5"
+    save_checkpoint(sim, path, scenario="shear2d")
+    assert path.exists() and not (tmp_path / "c.h5.tmp").exists()
+    with h5py.File(path) as f:
+        assert f.attrs["format_version"] == 1 and f.attrs["step"] == 5
+        assert np.all(np.diff(f["particles/id"][()]) > 0)      # ordered by particle id
+    again = load_checkpoint(path, scenario="shear2d")
+    assert again.step == 5 and again.particles.n == sim.particles.n
+
+
+def test_truncated_checkpoint_is_detected(tmp_path):
+    sim = rs.shear2d()
+    path = tmp_path / "c.h5"
+    save_checkpoint(sim, path)
+    data = path.read_bytes()
+    (tmp_path / "cut.h5").write_bytes(data[: len(data) // 2])
+    with pytest.raises(CheckpointError, match="cut.h5"):
+        load_checkpoint(tmp_path / "cut.h5")
+
+
+def test_newer_version_foreign_scenario_and_missing_data(tmp_path):
+    sim = rs.shear2d()
+    path = tmp_path / "c.h5"
+    save_checkpoint(sim, path, scenario="shear2d")
+    with pytest.raises(CheckpointError, match="scenario 'shear2d', expected 'ucs'"):
+        load_checkpoint(path, scenario="ucs")
+    with h5py.File(path, "a") as f:
+        f.attrs["format_version"] = 99
+    with pytest.raises(CheckpointError, match="version 99 is newer"):
+        load_checkpoint(path)
+    save_checkpoint(sim, path)
+    with h5py.File(path, "a") as f:
+        del f["particles/vel"]
+    with pytest.raises(CheckpointError, match="particles/vel"):
+        load_checkpoint(path)
+    (tmp_path / "junk.h5").write_text("not hdf5")
+    with pytest.raises(CheckpointError, match="junk.h5"):
+        load_checkpoint(tmp_path / "junk.h5")
