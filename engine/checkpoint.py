@@ -83,11 +83,11 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
         nb.attrs.update({"grid_spacing": sim.neighbours.grid_spacing,
                          "verlet_dist": sim.neighbours.verlet_dist,
                          "n_builds": sim.neighbours.n_builds})
-        nb.create_dataset("pair_id1", data=ids[sim.neighbours.pair_i])
-        nb.create_dataset("pair_id2", data=ids[sim.neighbours.pair_j])
+        _dataset(nb, "pair_id1", ids[sim.neighbours.pair_i])
+        _dataset(nb, "pair_id2", ids[sim.neighbours.pair_j])
         pg = f.create_group("particles")
         for field in p.all_fields():
-            pg.create_dataset(field, data=getattr(p, field))
+            _dataset(pg, field, getattr(p, field))
         wg = f.create_group("walls")
         for k, (name, w) in enumerate(sim.walls.items()):
             g = wg.create_group(f"{k:03d}")
@@ -119,7 +119,7 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
                 if isinstance(v, np.ndarray):
                     data = np.where(v >= 0, ids[np.clip(v, 0, max(p.n - 1, 0))], -1) \
                         if a in SLOT_FIELDS and p.n else v
-                    g.create_dataset(a, data=data)
+                    _dataset(g, a, data)
                 elif v is None or isinstance(v, (bool, int, float, str)):
                     scalars[a] = v
             g.attrs["scalars"] = json.dumps(scalars)
@@ -155,6 +155,15 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
         os.fsync(dfd)
     finally:
         os.close(dfd)
+
+
+def _dataset(group, name, data) -> None:
+    """Large arrays are stored with HDF5's shuffle + lzf filters (fast, lossless)."""
+    data = np.asarray(data)
+    if data.size >= 4096:
+        group.create_dataset(name, data=data, shuffle=True, compression="lzf")
+    else:
+        group.create_dataset(name, data=data)
 
 
 def _need(f, path, key):

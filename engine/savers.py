@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 
 @dataclass(frozen=True)
@@ -41,14 +42,35 @@ class Schedule:
         return self.begin <= t <= self.end and (t - self.begin) % self.incr == 0
 
 
+@njit(cache=True, error_model="numpy")
+def _kinetic(pos, vel, mass, angvel, inertia, lo, hi, check, rotational):
+    lin = 0.0
+    rot = 0.0
+    for p in range(pos.shape[0]):
+        inside = True
+        for k in range(3):
+            if check[k] and (pos[p, k] < lo[k] or pos[p, k] >= hi[k]):
+                inside = False
+        if not inside:
+            continue
+        lin += mass[p] * (vel[p, 0] * vel[p, 0] + vel[p, 1] * vel[p, 1] + vel[p, 2] * vel[p, 2])
+        if rotational:
+            rot += inertia[p] * (angvel[p, 0] * angvel[p, 0] + angvel[p, 1] * angvel[p, 1]
+                                 + angvel[p, 2] * angvel[p, 2])
+    return 0.5 * lin, 0.5 * rot
+
+
 def kinetic_energy(sim, part: str = "total") -> float:
+    """Kinetic energy of the particles inside the domain (those ESyS counts)."""
     p = sim.particles
-    inner = sim.inner_mask()
-    lin = 0.5 * float((p.mass[inner] * (p.vel[inner] ** 2).sum(axis=1)).sum())
-    if part == "linear" or not sim.rotational:
-        return lin if part != "rot" else 0.0
-    rot = 0.5 * float((p.inertia[inner] * (p.angvel[inner] ** 2).sum(axis=1)).sum())
-    return rot if part == "rot" else lin + rot
+    lo, hi, check = sim.inner_bounds()
+    lin, rot = _kinetic(p.pos, p.vel, p.mass, p.angvel, p.inertia, lo, hi, check,
+                        sim.rotational and part != "linear")
+    if part == "linear":
+        return lin
+    if part == "rot":
+        return rot
+    return lin + rot
 
 
 PARTICLE_SCALARS = {

@@ -36,8 +36,8 @@ class SeriesSink:
                              f"columns, the saver gives {width}")
 
     def write(self, step: int, value) -> None:
-        self.steps.append(int(step))
-        self.rows.append(np.asarray(value, dtype=np.float64).reshape(self.width))
+        self.steps.append(step)
+        self.rows.append(value)
         if len(self.steps) >= CHUNK:
             self.flush()
 
@@ -50,7 +50,7 @@ class SeriesSink:
         g["step"].resize((n1,))
         g["value"].resize((n1, self.width))
         g["step"][n0:n1] = np.asarray(self.steps, dtype=np.int64)
-        g["value"][n0:n1] = np.asarray(self.rows)
+        g["value"][n0:n1] = np.asarray(self.rows, dtype=np.float64).reshape(-1, self.width)
         self.steps.clear()
         self.rows.clear()
 

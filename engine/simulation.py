@@ -134,6 +134,7 @@ class Simulation:
         self._needs_rebuild = True
         self._started = False
         self._ctx = None
+        self._inner_bounds = None
 
     # ---------------------------------------------------------------- building
     @property
@@ -396,6 +397,14 @@ class Simulation:
         self._started = True
         for s in self.savers:
             s.on_step(self)
+
+    def inner_bounds(self):
+        """(lo, hi, which axes to test) of the grid-aligned domain; cached."""
+        if self._inner_bounds is None:
+            lo, hi = self.domain.grid_bounds(self.neighbours.grid_spacing)
+            check = np.array([not self.domain.periodic_x, True, not self.domain.two_d])
+            self._inner_bounds = (lo, hi, check)
+        return self._inner_bounds
 
     def inner_mask(self) -> np.ndarray:
         """Particles inside the grid-aligned domain: those ESyS reports and snapshots."""

@@ -112,3 +112,49 @@ def test_newer_version_foreign_scenario_and_missing_data(tmp_path):
     (tmp_path / "junk.h5").write_text("not hdf5")
     with pytest.raises(CheckpointError, match="junk.h5"):
         load_checkpoint(tmp_path / "junk.h5")
+
+
+ESYS_SCRIPT = """
+import sys
+from esys.lsm import *
+from esys.lsm.util import Vec3, BoundingBox
+from esys.lsm.geometry import RandomBoxPacker
+restart = len(sys.argv) > 1
+sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1, 1, 1])
+sim.initNeighbourSearch(particleType="NRotSphere", gridSpacing=2.5, verletDist=0.1)
+sim.setNumTimeSteps(400)
+sim.setTimeStepSize(1e-4)
+sim.setSpatialDomain(BoundingBox(Vec3(-10, -10, -10), Vec3(10, 10, 10)))
+if restart:
+    sim.loadCheckPoint(checkPointPrefix="ck", timeStep=200)
+else:
+    pk = RandomBoxPacker(minRadius=0.2, maxRadius=0.4, cubicPackRadius=2.2, maxInsertFails=200,
+                         bBox=BoundingBox(Vec3(-2, 0, -2), Vec3(2, 3, 2)),
+                         circDimList=[False, False, False], tolerance=1e-5)
+    pk.generate()
+    sim.createParticles(pk.getSimpleSphereCollection())
+    sim.createWall(name="floor", posn=Vec3(0, 0, 0), normal=Vec3(0, 1, 0))
+    sim.createInteractionGroup(NRotFrictionPrms(name="f", normalK=1000.0, dynamicMu=0.6,
+                                                shearK=100.0, scaling=True))
+    sim.createInteractionGroup(NRotElasticWallPrms(name="w", wallName="floor", normalK=1e4))
+    sim.createInteractionGroup(GravityPrms(name="g", acceleration=Vec3(0, -9.81, 0)))
+    sim.createInteractionGroup(LinDampingPrms(name="d", viscosity=0.1, maxIterations=100))
+    sim.createRestartCheckPointer(RestartCheckPointPrms(fileNamePrefix="ck", beginTimeStep=0,
+                                                        endTimeStep=400, timeStepIncr=200))
+sim.run()
+for p in sim.getParticleList():
+    print(p.getId(), "%.17g %.17g %.17g" % tuple(p.getPosn()), "%.17g" % p.getVelocity()[1])
+print("step", sim.getTimeStep(), "wall", "%.17g" % sim.getWallForce("floor")[1])
+"""
+
+
+def test_esys_restart_checkpoint_and_load(tmp_path):
+    (tmp_path / "s.py").write_text(ESYS_SCRIPT)
+    run = [sys.executable, "-m", "dembatch.cli", "esys", "s.py"]
+    full = subprocess.run(run, cwd=tmp_path, capture_output=True, text=True)
+    assert full.returncode == 0, full.stderr
+    assert (tmp_path / "ck_t=200.h5").exists() and (tmp_path / "ck_t=400.h5").exists()
+    again = subprocess.run(run + ["restart"], cwd=tmp_path, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    assert again.stdout == full.stdout
+    assert full.stdout.splitlines()[-1].startswith("step 400 ")

@@ -5,6 +5,8 @@ particles, walls and interaction groups) and drives one ``engine.Simulation``.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from engine.compat import UnsupportedEsysCall, unsupported
@@ -142,6 +144,24 @@ class SimpleSphere(_Sphere):
 
     def __init__(self, id=0, posn=Vec3(), radius=1.0, mass=None, tag=0):
         super().__init__(id, posn, radius, mass, tag)
+
+
+@dataclass(frozen=True)
+class RestartCheckPointPrms(CheckPointPrms):
+    """ESyS RestartCheckPointPrms(fileNamePrefix, beginTimeStep, endTimeStep, timeStepIncr)."""
+
+
+class _RestartCheckPointer:
+    def __init__(self, prms):
+        self.prms = prms
+
+    def on_step(self, sim) -> None:
+        if sim.step > 0 and self.prms.is_save_step(sim.step):
+            from engine.checkpoint import save_checkpoint
+            for s in sim.savers:
+                if hasattr(getattr(s, "sink", None), "_fh"):
+                    s.sink._fh.flush()
+            save_checkpoint(sim, f"{self.prms.fileNamePrefix}_t={sim.step}.h5")
 
 
 class Runnable:
@@ -414,6 +434,29 @@ class LsmMpi:
             raise ValueError(f"createCheckPointer needs CheckPointPrms, got {type(prms).__name__}")
         self._engine().savers.append(TextSnapshotter(prms, self.getNumTimeSteps))
 
+    def createRestartCheckPointer(self, prms):
+        """ESyS createRestartCheckPointer(RestartCheckPointPrms(...)): HDF5 restart checkpoints
+        ``<prefix>_t=<step>.h5`` (dembatch's format: exact, not ESyS's 12-digit text)."""
+        if not isinstance(prms, RestartCheckPointPrms):
+            raise ValueError(f"createRestartCheckPointer needs RestartCheckPointPrms, got "
+                             f"{type(prms).__name__}")
+        self._engine().savers.append(_RestartCheckPointer(prms))
+
+    def loadCheckPoint(self, checkPointPrefix, timeStep):
+        """ESyS loadCheckPoint(checkPointPrefix, timeStep): continue from the checkpoint that
+        createRestartCheckPointer wrote at that step. Particles, walls, meshes, interaction
+        groups, bonds and native loaders come back; Python runnables and field savers are
+        added again by the script, as in ESyS."""
+        from engine.checkpoint import load_checkpoint
+        path = f"{checkPointPrefix}_t={int(timeStep)}.h5"
+        sim = load_checkpoint(path)
+        sim.savers = [s for s in sim.savers if getattr(s, "sink", None) is not None]
+        self._sim = sim
+        self._pending = []
+        self._domain = sim.domain
+        self._dt = sim.dt
+        self._two_d = sim.domain.two_d
+
     def createFieldSaver(self, prms):
         if not isinstance(prms, FIELD_SAVER_PRMS):
             raise unsupported(f"createFieldSaver({type(prms).__name__})")
@@ -450,7 +493,7 @@ UNSUPPORTED_NAMES = (
     "NRotBondedTriMeshPrms", "NRotElasticMesh2DPrms",
     "ParticleVectorFieldSaverPrms", "InteractionVectorFieldSaverPrms",
     "WallScalarFieldSaverPrms", "TriangleScalarFieldSaverPrms",
-    "RestartCheckPointPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
+    "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
     "HertzianViscoElasticPrms", "LinearDashpotPrms", "LocalDampingPrms", "ABCDampingPrms",
     "RotLocalDampingPrms", "BuoyancyPrms", "ViscWallPrms", "SoftBondedWallPrms",
     "TaggedElasticWallPrms", "RotThermElasticPrms", "RotThermFrictionPrms", "SphereBodyPrms",
@@ -475,5 +518,6 @@ __all__ = [
     "GravityPrms", "LinDampingPrms", "RotDampingPrms", "NRotElasticWallPrms",
     "NRotBondedWallPrms", "Vec3", "BoundingBox", "UnsupportedEsysCall", "NRotBondPrms",
     "BrittleBeamPrms", "ParticleScalarFieldSaverPrms", "InteractionScalarFieldSaverPrms",
-    "WallVectorFieldSaverPrms", "NRotElasticTriMeshPrms", *UNSUPPORTED_NAMES,
+    "WallVectorFieldSaverPrms", "NRotElasticTriMeshPrms", "RestartCheckPointPrms",
+    *UNSUPPORTED_NAMES,
 ]
