@@ -303,3 +303,24 @@ def _vector_slots(ids_sorted: np.ndarray, wanted: np.ndarray) -> np.ndarray:
     ok = (wanted >= 0) & (ids_sorted[where] == wanted) if ids_sorted.shape[0] else \
         np.zeros(wanted.shape, bool)
     return np.where(ok, where, -1).astype(np.int64)
+
+
+def load_newest_valid(paths, scenario: str | None = None):
+    """Load the newest loadable checkpoint among ``paths`` (newest = highest saved step);
+    damaged ones are skipped. Returns (simulation, path, [(skipped path, reason), ...]);
+    raises CheckpointError if none loads."""
+    candidates = []
+    skipped = []
+    for p in paths:
+        try:
+            with h5py.File(str(p), "r") as f:
+                candidates.append((int(f.attrs["step"]), str(p)))
+        except (OSError, KeyError, ValueError) as exc:
+            skipped.append((str(p), f"unreadable ({exc.__class__.__name__})"))
+    for _, p in sorted(candidates, reverse=True):
+        try:
+            return load_checkpoint(p, scenario), p, skipped
+        except CheckpointError as exc:
+            skipped.append((p, str(exc)))
+    raise CheckpointError("no valid checkpoint among " + ", ".join(str(p) for p in paths)
+                          + (" (" + "; ".join(r for _, r in skipped) + ")" if skipped else ""))

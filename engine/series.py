@@ -71,8 +71,7 @@ class SeriesFile:
     def truncate_after(self, step: int) -> None:
         """Drop every row saved after ``step`` (rows of the lost part of a run)."""
         for s in self.sinks.values():
-            s.steps.clear()
-            s.rows.clear()
+            s.flush()
         for name in self.h5:
             g = self.h5[name]
             if "step" not in g:

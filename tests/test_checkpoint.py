@@ -158,3 +158,43 @@ def test_esys_restart_checkpoint_and_load(tmp_path):
     assert again.returncode == 0, again.stderr
     assert again.stdout == full.stdout
     assert full.stdout.splitlines()[-1].startswith("step 400 ")
+
+
+def test_fall_back_to_previous_checkpoint(tmp_path):
+    from engine.checkpoint import load_newest_valid
+    sim = rs.shear2d()
+    sim.run(10)
+    save_checkpoint(sim, tmp_path / "a.h5")
+    sim.run(10)
+    save_checkpoint(sim, tmp_path / "b.h5")
+    data = (tmp_path / "b.h5").read_bytes()
+    (tmp_path / "b.h5").write_bytes(data[:1000])                    # the newest is damaged
+    got, path, skipped = load_newest_valid([tmp_path / "a.h5", tmp_path / "b.h5"])
+    assert got.step == 10 and path.endswith("a.h5") and len(skipped) == 1
+    (tmp_path / "a.h5").write_bytes(b"")
+    with pytest.raises(CheckpointError, match="no valid checkpoint"):
+        load_newest_valid([tmp_path / "a.h5", tmp_path / "b.h5"])
+
+
+def test_series_truncate_and_esys_export(tmp_path):
+    from engine.series import export_esys
+    s = SeriesFile(tmp_path / "series.h5")
+    k = s.sink("out_Force.dat", 6)
+    n = s.sink("nbonds.dat", 1)
+    for step in range(0, 50, 10):
+        k.write(step, np.arange(6.0) + step)
+        n.write(step, float(100 - step))
+    s.truncate_after(20)                          # rows of steps 30, 40 are dropped
+    for step in range(30, 60, 10):
+        k.write(step, -np.arange(6.0))
+        n.write(step, 1.0)
+    s.close()
+    with h5py.File(tmp_path / "series.h5") as f:
+        assert f["out_Force.dat/step"][()].tolist() == [0, 10, 20, 30, 40, 50]
+        assert f["nbonds.dat/value"][()][:, 0].tolist() == [100, 90, 80, 1, 1, 1]
+    export_esys(tmp_path / "series.h5", "nbonds.dat", tmp_path / "nbonds.dat", "SUM")
+    assert (tmp_path / "nbonds.dat").read_text().splitlines()[0] == "1.0000000000e+02"
+    export_esys(tmp_path / "series.h5", "out_Force.dat", tmp_path / "f.dat", "RAW_SERIES")
+    row = (tmp_path / "f.dat").read_text().splitlines()[1]
+    assert row == ("1.0000000000e+01 1.1000000000e+01 1.2000000000e+01  "
+                   "1.3000000000e+01 1.4000000000e+01 1.5000000000e+01  ")
