@@ -23,8 +23,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 
-from engine import (Domain, GravityPrms, LinDampingPrms, NRotElasticWallPrms,  # noqa: E402
-                    NRotFrictionPrms, Simulation)
+from engine import (  # noqa: E402
+    Domain,
+    GravityPrms,
+    LinDampingPrms,
+    NRotElasticWallPrms,
+    NRotFrictionPrms,
+    Simulation,
+)
 from engine.checkpoint import load_checkpoint, save_checkpoint  # noqa: E402
 from engine.geometry import random_box_pack  # noqa: E402
 from engine.savers import Saver, Schedule  # noqa: E402
