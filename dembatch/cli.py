@@ -13,6 +13,8 @@ from dembatch import __version__
 
 EXAMPLES = ("granular_pile", "two_particles")
 
+# exit codes: 0 success, 1 failure, 2 usage or input error
+
 
 def _script_line(exc: BaseException, script: str) -> str:
     """'script.py:LINE' of the innermost frame inside the user's script, if any."""
@@ -74,6 +76,251 @@ def esys_cmd(script: str | None, script_args: tuple[str, ...], example: str | No
     except KeyboardInterrupt:
         click.echo("interrupted", err=True)
         sys.exit(130)
+
+
+# ---------------------------------------------------------------- the workflow
+ROOT_OPTION = click.option(
+    "--root", type=click.Path(file_okay=False), default=None,
+    help="Jobs root (default: $DEMBATCH_ROOT or ./jobs).")
+
+
+def _root(root: str | None):
+    from pathlib import Path
+    return Path(root or os.environ.get("DEMBATCH_ROOT") or "jobs").resolve()
+
+
+def _git_commit() -> str | None:
+    import subprocess
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        out = subprocess.run(["git", "-C", here, "rev-parse", "--short", "HEAD"],
+                             capture_output=True, text=True, timeout=5)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    return out.stdout.strip() or None if out.returncode == 0 else None
+
+
+def _specs(exp) -> list[dict]:
+    import time
+
+    from dembatch.experiment import param_hash
+    commit = _git_commit()
+    out = []
+    for params, varied in zip(exp.points, exp.varied):
+        run = dict(exp.run)
+        out.append({"experiment": exp.name, "experiment_dir": str(exp.directory),
+                    "scenario": exp.scenario, "params": params, "varied": varied,
+                    "hash": param_hash(exp.scenario, params), "run": run,
+                    "dembatch_version": __version__, "git_commit": commit,
+                    "created": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
+    return out
+
+
+def _fail(msg: str, code: int = 1):
+    click.echo(f"error: {msg}", err=True)
+    sys.exit(code)
+
+
+def _run_local(root, jobs, max_parallel) -> None:
+    from dembatch.schedulers import LocalScheduler
+    from jobs.runner import EXIT_DONE
+    if not jobs:
+        click.echo("nothing to run")
+        return
+    try:
+        codes = LocalScheduler(root, max_parallel, echo=click.echo).run(jobs)
+    except KeyboardInterrupt:
+        sys.exit(130)
+    bad = {j: c for j, c in codes.items() if c != EXIT_DONE}
+    if bad:
+        _fail("not done: " + ", ".join(f"{j} (exit {c})" for j, c in sorted(bad.items())))
+
+
+@main.command()
+@click.argument("experiment_dir", type=click.Path())
+@click.option("--scheduler", type=click.Choice(["local", "slurm", "none"]), default="local",
+              show_default=True, help="local: run now; slurm: an sbatch job array; none: only "
+                                      "create the job directories (for cron).")
+@click.option("--pretend", is_flag=True, help="With --scheduler slurm: print the sbatch script "
+                                              "instead of submitting it.")
+@click.option("-j", "--max-parallel", type=click.IntRange(min=1), default=None,
+              help="Jobs at once (local; default: the experiment's run.max_parallel).")
+@ROOT_OPTION
+def submit(experiment_dir, scheduler, pretend, max_parallel, root):
+    """Expand an experiment into job directories and run (or queue) the new and unfinished
+    ones. Re-submitting adds only the points whose parameters are new."""
+    from dembatch.experiment import ExperimentError, load_experiment
+    from jobs.jobdir import JobRoot
+    try:
+        exp = load_experiment(experiment_dir)
+    except ExperimentError as exc:
+        _fail(str(exc), 2)
+    r = _root(root)
+    created, existing = JobRoot(r).create(_specs(exp))
+    click.echo(f"{exp.name}: {len(exp.points)} points; new jobs: "
+               f"{', '.join(j.id for j in created) or 'none'}; already there: "
+               f"{len(existing)} (jobs root {r})")
+    todo = [j for j in created + existing if j.effective_status() in ("pending", "interrupted")]
+    if scheduler == "none":
+        return
+    if scheduler == "local":
+        _run_local(r, todo, max_parallel or exp.run.get("max_parallel"))
+        return
+    from dembatch.schedulers import SlurmScheduler
+    todo = [j for j in todo if not j.read_state().get("scheduler_job_id")
+            or j.effective_status() == "interrupted"]
+    if not todo:
+        click.echo("nothing to submit: every job is done, running or already queued")
+        return
+    try:
+        out = SlurmScheduler(r).submit(exp.name, todo, exp.run, pretend=pretend)
+    except (RuntimeError, ValueError) as exc:
+        _fail(str(exc))
+    click.echo(out if pretend else f"submitted SLURM job array {out} ({len(todo)} tasks)")
+
+
+def _select(r, job_ids, all_):
+    from jobs.jobdir import JobRoot
+    root = JobRoot(r)
+    if all_:
+        return [j for j in root.jobs() if j.effective_status() in ("pending", "interrupted")]
+    out = []
+    for jid in job_ids:
+        try:
+            out.append(root.job(jid))
+        except KeyError as exc:
+            _fail(str(exc.args[0]), 2)
+    return out
+
+
+@main.command()
+@click.argument("job_ids", nargs=-1)
+@click.option("--all", "all_", is_flag=True,
+              help="Every job that is pending, interrupted, or whose runner died.")
+@click.option("-j", "--max-parallel", type=click.IntRange(min=1), default=None)
+@ROOT_OPTION
+def resume(job_ids, all_, max_parallel, root):
+    """Continue jobs from their newest valid checkpoint (a running job is never started
+    twice). Safe to run from cron."""
+    if not job_ids and not all_:
+        raise click.UsageError("give job ids or --all")
+    r = _root(root)
+    jobs = _select(r, job_ids, all_)
+    todo = []
+    for j in jobs:
+        st = j.effective_status()
+        if j.is_locked():
+            click.echo(f"{j.id}: running ({j.lock_holder()}), left alone")
+        elif st == "done":
+            click.echo(f"{j.id}: done")
+        else:
+            todo.append(j)
+    _run_local(r, todo, max_parallel)
+
+
+@main.command()
+@click.argument("job_id")
+@ROOT_OPTION
+def run(job_id, root):
+    """Run one job in this process (what SLURM array tasks and cron call)."""
+    from jobs.jobdir import JobRoot
+    from jobs.runner import run_job
+    try:
+        job = JobRoot(_root(root)).job(job_id)
+    except KeyError as exc:
+        _fail(str(exc.args[0]), 2)
+    progress = None
+    if sys.stdout.isatty():
+        bar = click.progressbar(length=int(job.spec["params"]["time.steps"]), label=job_id)
+        bar.__enter__()
+        state = {"last": 0}
+
+        def progress(step, total):
+            if step - state["last"] >= 200 or step == total:
+                bar.update(step - state["last"])
+                state["last"] = step
+    rc = run_job(job, progress)
+    if progress is not None:
+        bar.__exit__(None, None, None)
+    sys.exit(rc)
+
+
+@main.command()
+@click.argument("experiment", required=False)
+@click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
+@ROOT_OPTION
+def status(experiment, as_json, root):
+    """Jobs with their varied parameters, status, progress and checkpoint age."""
+    import json
+    import time
+
+    from jobs.jobdir import JobRoot
+    rows = []
+    for j in JobRoot(_root(root)).jobs():
+        spec = j.spec
+        if experiment and spec.get("experiment") != experiment:
+            continue
+        st = j.read_state()
+        total = st.get("total_steps") or spec["params"].get("time.steps") or 1
+        age = time.time() - st["checkpoint_time"] if st.get("checkpoint_time") else None
+        rows.append({"job_id": j.id, "experiment": spec.get("experiment"),
+                     "varied": spec.get("varied", {}), "status": j.effective_status(),
+                     "progress": round(100.0 * (st.get("step") or 0) / total, 1),
+                     "step": st.get("step") or 0, "total_steps": total,
+                     "checkpoint_age_s": None if age is None else round(age, 1),
+                     "attempts": st.get("attempts"), "scheduler_job_id":
+                     st.get("scheduler_job_id"), "last_error": st.get("last_error")})
+    if as_json:
+        click.echo(json.dumps(rows, indent=1))
+        return
+    if not rows:
+        click.echo("no jobs" + (f" of experiment {experiment}" if experiment else ""))
+        return
+    click.echo(f"{'job':8s} {'experiment':14s} {'status':12s} {'progress':>8s} {'step':>9s} "
+               f"{'ckpt age':>9s}  varied")
+    for r in rows:
+        age = "-" if r["checkpoint_age_s"] is None else f"{r['checkpoint_age_s']:.0f}s"
+        varied = " ".join(f"{k}={v}" for k, v in r["varied"].items())
+        click.echo(f"{r['job_id']:8s} {str(r['experiment'])[:14]:14s} {r['status']:12s} "
+                   f"{r['progress']:7.1f}% {r['step']:9d} {age:>9s}  {varied}")
+
+
+@main.command()
+@click.argument("targets", nargs=-1)
+@click.option("--window", default="0.1,0.5", show_default=True,
+              help="Fractions of the UCS bounding the pre-peak fit of Young's modulus.")
+@ROOT_OPTION
+def analyse(targets, window, root):
+    """Stress-strain curves, UCS, Young's modulus and bond breakage per job and per
+    experiment (TARGETS: experiment names or job ids; default: every experiment)."""
+    from dembatch.analysis import analyse as run_analysis
+    from dembatch.analysis import summary_table
+    from jobs.jobdir import ID_RE, JobRoot
+    try:
+        lo, hi = (float(v) for v in window.split(","))
+        if not 0 <= lo < hi <= 1:
+            raise ValueError
+    except ValueError:
+        _fail(f"--window must be two fractions lo,hi with 0 <= lo < hi <= 1, got {window!r}", 2)
+    r = _root(root)
+    jobs = JobRoot(r).jobs()
+    if not jobs:
+        _fail(f"no jobs in {r}", 1)
+    ids = [t for t in targets if ID_RE.match(t)]
+    names = [t for t in targets if not ID_RE.match(t)] or (
+        [] if ids else sorted({j.spec.get("experiment") for j in jobs}))
+    known = {j.spec.get("experiment") for j in jobs}
+    for n in names:
+        if n not in known:
+            _fail(f"no experiment {n!r} in {r} (known: {', '.join(sorted(known))})", 2)
+    outs = []
+    for n in names:
+        outs.append(run_analysis(r, experiment=n, window=(lo, hi)))
+    if ids:
+        outs.append(run_analysis(r, job_ids=ids, window=(lo, hi)))
+    for out in outs:
+        click.echo(f"== {out}")
+        click.echo(summary_table(out))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,425 @@
+"""Experiment files: one ``experiment.toml`` per experiment directory, expanded into points.
+
+An experiment is a scenario (``engine.scenarios.SCENARIOS``), overrides of its defaults, an
+optional sweep (the cartesian product of lists of values) and run settings. Example
+(``experiments/ucs_sweep/experiment.toml``)::
+
+    [experiment]
+    name = "ucs_sweep"        # optional; default: the directory name
+    scenario = "ucs"
+    description = "..."       # optional free text
+
+    [parameters]              # overrides of the scenario's defaults
+    "time.steps" = 20000      # quoted dotted names ...
+    [parameters.bond]         # ... or nested tables: this is "bond.cohesion"
+    cohesion = 100.0
+
+    [sweep]                   # cartesian product of lists over dotted names
+    "bond.cohesion" = [50.0, 100.0]
+    seeds = [1, 2]            # shorthand for "packing.seed" = [1, 2];
+                              # or replicates = 3 -> packing.seed 0, 1, 2
+
+    [run]
+    ranks = 1                 # MPI ranks per job (int >= 1)
+    checkpoint_every = 5000   # steps (int >= 1); default: max(1, time.steps // 10) of each point
+    max_parallel = 2          # jobs at once for the local scheduler (default: CPU cores)
+    [run.slurm]
+    time = "00:30:00"         # [D-]HH:MM:SS, MM:SS or minutes (a string or an integer)
+    partition = ""            # optional ("" = the cluster's default)
+    account = ""              # optional
+    signal_seconds = 120      # SIGUSR1 this long before the time limit (< the time limit)
+    array_limit = 0           # %N concurrency limit on the array (0 = none)
+
+That gives 4 points: (cohesion 50, seed 1), (50, 2), (100, 1), (100, 2) — sweep keys in file
+order, the product in ``itertools.product`` order, ``seeds`` / ``replicates`` always last.
+
+Rules: a parameter is either overridden in ``[parameters]`` or swept in ``[sweep]``, not both;
+``seeds``, ``replicates`` and ``"packing.seed"`` exclude each other in a sweep; sweep lists are
+non-empty and without duplicates; every value is checked against the scenario's ``Param``
+(type — a bool is not a number — and range), and every point as a whole by
+``engine.scenarios.resolve`` (checks between parameters).
+
+``load_experiment(path)`` reads and validates (it writes nothing) and returns an ``Experiment``;
+anything wrong raises ``ExperimentError`` with one line ``<file>: <key>: <what is wrong and what
+would be valid>``, e.g. ``experiments/x/experiment.toml: sweep.bond.cohesion: bond.cohesion
+must be > 0, got -1.0 (item 2 of the list)``. ``param_hash(scenario, params)`` is the stable
+identity of one point (jobs with the same hash are the same job).
+
+``Experiment.run`` holds the run settings with defaults filled in; ``run["checkpoint_every"]``
+is None when it was not given and the points' ``time.steps`` differ — ``run_settings(i)`` gives
+the settings of point ``i`` with it always filled in. ``run["slurm"]["time_seconds"]`` is the
+time limit in seconds.
+"""
+from __future__ import annotations
+
+import datetime
+import difflib
+import hashlib
+import itertools
+import json
+import os
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from engine.scenarios import SCENARIOS, resolve
+
+__all__ = ["Experiment", "ExperimentError", "load_experiment", "param_hash", "parse_slurm_time"]
+
+FILENAME = "experiment.toml"
+TABLES = ("experiment", "parameters", "sweep", "run")
+EXPERIMENT_KEYS = ("name", "scenario", "description")
+RUN_KEYS = ("ranks", "checkpoint_every", "max_parallel", "slurm")
+SLURM_KEYS = ("time", "partition", "account", "signal_seconds", "array_limit")
+SEED = "packing.seed"
+NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+class ExperimentError(ValueError):
+    """One-line message: '<file>: <key>: <what is wrong and what would be valid>'."""
+
+    def __init__(self, message: str):
+        super().__init__(" ".join(str(message).split("\n")))
+
+
+@dataclass(frozen=True)
+class Experiment:
+    name: str
+    directory: Path
+    scenario: str
+    overrides: dict
+    sweep: dict[str, list]
+    points: list[dict]  # fully resolved params per point
+    varied: list[dict]  # per point: only the swept dotted names (incl. packing.seed) -> value
+    run: dict
+    description: str = ""
+    path: Path | None = field(default=None, compare=False)  # the experiment.toml
+
+    def run_settings(self, index: int) -> dict:
+        """``run`` for point ``index`` with checkpoint_every always an int."""
+        out = dict(self.run)
+        out["slurm"] = dict(self.run["slurm"])
+        if out.get("checkpoint_every") is None:
+            out["checkpoint_every"] = _default_checkpoint(self.points[index])
+        return out
+
+    def hashes(self) -> list[str]:
+        """param_hash of every point, in order."""
+        return [param_hash(self.scenario, p) for p in self.points]
+
+
+def param_hash(scenario: str, params: dict) -> str:
+    """Stable identity of one point: first 16 hex digits of the sha256 of
+    ``json.dumps({"scenario": scenario, "params": params}, sort_keys=True)`` (floats as repr)."""
+    text = json.dumps({"scenario": scenario, "params": params}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+# ----------------------------------------------------------------------------- helpers
+def _describe(value) -> str:
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return "a list"
+    return repr(value)
+
+
+def _default_checkpoint(params: dict) -> int:
+    return max(1, int(params.get("time.steps", 0)) // 10)
+
+
+def parse_slurm_time(value) -> int:
+    """Seconds of a SLURM time limit: [D-]HH:MM:SS, MM:SS or minutes (int or digit string);
+    ValueError saying what would be valid."""
+    valid = ("must be a SLURM time limit: \"[D-]HH:MM:SS\", \"MM:SS\" or minutes "
+             "(e.g. \"01:00:00\", \"1-12:00:00\", \"30:00\", 90)")
+    if isinstance(value, datetime.time):  # unquoted 00:30:00 is a TOML local time
+        if value.microsecond or value.tzinfo is not None:
+            raise ValueError(f"{valid}, got {value.isoformat()}")
+        seconds = value.hour * 3600 + value.minute * 60 + value.second
+    elif isinstance(value, int) and not isinstance(value, bool):
+        seconds = value * 60
+    elif isinstance(value, str):
+        s = value.strip()
+        if m := re.fullmatch(r"(?:(\d+)-)?(\d{1,3}):(\d{2}):(\d{2})", s):
+            days, h, mi, se = (int(g) if g else 0 for g in m.groups())
+            if mi > 59 or se > 59 or (m.group(1) is not None and h > 23):
+                raise ValueError(f"{valid}, got {value!r} (minutes and seconds 0-59, "
+                                 "hours 0-23 after a day count)")
+            seconds = ((days * 24 + h) * 60 + mi) * 60 + se
+        elif m := re.fullmatch(r"(\d+):(\d{2})", s):
+            mi, se = int(m.group(1)), int(m.group(2))
+            if se > 59:
+                raise ValueError(f"{valid}, got {value!r} (seconds 0-59)")
+            seconds = mi * 60 + se
+        elif re.fullmatch(r"\d+", s):
+            seconds = int(s) * 60
+        else:
+            raise ValueError(f"{valid}, got {value!r}")
+    else:
+        raise ValueError(f"{valid}, got {_describe(value)}")
+    if seconds <= 0:
+        raise ValueError(f"must be a time limit > 0, got {value!r}")
+    return seconds
+
+
+class _Loader:
+    def __init__(self, file: str):
+        self.file = file
+
+    def fail(self, key: str | None, what: str):
+        raise ExperimentError(f"{self.file}: {key}: {what}" if key else f"{self.file}: {what}")
+
+    # -------------------------------------------------------------- tables and plain values
+    def table(self, data: dict, key: str, required: bool = False) -> dict:
+        if key.split(".")[-1] not in data:
+            if required:
+                self.fail(key, f"missing [{key}] table (required; it names the scenario, "
+                               f"e.g. scenario = {next(iter(SCENARIOS))!r})")
+            return {}
+        value = data[key.split(".")[-1]]
+        if not isinstance(value, dict):
+            self.fail(key, f"must be a table ([{key}]), got {_describe(value)}")
+        return value
+
+    def unknown_keys(self, table: dict, key: str, known, what: str = "key") -> None:
+        for k in table:
+            if k not in known:
+                close = difflib.get_close_matches(k, known, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else ""
+                self.fail(f"{key}.{k}" if key else k,
+                          f"unknown {what} in [{key or 'top level'}]{hint} "
+                          f"(valid: {', '.join(known)})")
+
+    def string(self, table: dict, section: str, key: str, default=None, required=False):
+        if key not in table:
+            if required:
+                self.fail(f"{section}.{key}", f"missing (required in [{section}])")
+            return default
+        value = table[key]
+        if not isinstance(value, str):
+            self.fail(f"{section}.{key}", f"must be a string, got {_describe(value)}")
+        return value
+
+    def integer(self, table: dict, section: str, key: str, default, lo: int):
+        if key not in table:
+            return default
+        value = table[key]
+        if isinstance(value, bool) or not isinstance(value, int):
+            self.fail(f"{section}.{key}", f"must be an integer >= {lo}, got {_describe(value)}")
+        if value < lo:
+            self.fail(f"{section}.{key}", f"must be an integer >= {lo}, got {value}")
+        return value
+
+    # -------------------------------------------------------------- parameters
+    def flatten(self, table: dict, section: str, prefix: str = "", out=None) -> dict:
+        """Nested tables and quoted dotted keys -> {dotted name: raw value} in file order."""
+        out = {} if out is None else out
+        for k, v in table.items():
+            name = f"{prefix}.{k}" if prefix else k
+            if isinstance(v, dict):
+                self.flatten(v, section, name, out)
+                continue
+            if name in out:
+                self.fail(f"{section}.{name}", "given twice (as a quoted dotted key and in a "
+                                               "nested table); give it once")
+            out[name] = v
+        return out
+
+    def param(self, schema: dict, section: str, name: str, extra=()):
+        """The Param of ``name`` or an error suggesting the closest name."""
+        if name in schema:
+            return schema[name]
+        group = [k for k in schema if k.startswith(name + ".")]
+        if group:
+            hint = f"; it is a group, its parameters are {', '.join(group)}"
+        else:
+            close = difflib.get_close_matches(name, list(schema) + list(extra), n=1)
+            hint = (f"; did you mean {close[0]!r}?" if close
+                    else f" (valid: {', '.join(list(schema) + list(extra))})")
+        self.fail(f"{section}.{name}", f"unknown parameter of scenario {self.scenario!r}{hint}")
+
+    def check(self, schema: dict, section: str, name: str, value, where: str = "",
+              key: str | None = None):
+        p = self.param(schema, section, name)
+        try:
+            return p.check(name, value)
+        except ValueError as exc:
+            hint = ""
+            if isinstance(value, list) and section == "parameters":
+                hint = "; to vary it, list its values in [sweep]"
+            self.fail(f"{section}.{key or name}", f"{exc}{where}{hint}")
+
+    # -------------------------------------------------------------- the whole file
+    def load(self, data: dict, directory: Path) -> Experiment:
+        for k, v in data.items():
+            if k not in TABLES:
+                close = difflib.get_close_matches(k, TABLES, n=1)
+                hint = f"; did you mean [{close[0]}]?" if close else ""
+                self.fail(k, f"unknown top-level {'table' if isinstance(v, dict) else 'key'}"
+                             f"{hint} (valid tables: {', '.join(f'[{t}]' for t in TABLES)})")
+        exp = self.table(data, "experiment", required=True)
+        self.unknown_keys(exp, "experiment", EXPERIMENT_KEYS)
+        scenario = self.string(exp, "experiment", "scenario", required=True)
+        if scenario not in SCENARIOS:
+            self.fail("experiment.scenario", f"unknown scenario {scenario!r} "
+                                             f"(known: {', '.join(SCENARIOS)})")
+        self.scenario = scenario
+        schema = SCENARIOS[scenario].SCHEMA
+        name = self.string(exp, "experiment", "name")
+        if name is None:
+            name = directory.name
+        elif not NAME_RE.fullmatch(name):
+            self.fail("experiment.name", "must be a non-empty name of letters, digits, '_', "
+                                         f"'-' and '.' (not starting with '_', '-' or '.'), "
+                                         f"got {name!r}")
+        description = self.string(exp, "experiment", "description", default="")
+
+        raw = self.flatten(self.table(data, "parameters"), "parameters")
+        overrides = {k: self.check(schema, "parameters", k, v) for k, v in raw.items()}
+
+        sweep = self.sweep(self.table(data, "sweep"), schema, overrides)
+        points, varied = self.points(scenario, overrides, sweep)
+        run = self.run(self.table(data, "run"), points)
+        return Experiment(name=name, directory=directory, scenario=scenario,
+                          overrides=overrides, sweep=sweep, points=points, varied=varied,
+                          run=run, description=description)
+
+    def sweep(self, table: dict, schema: dict, overrides: dict) -> dict[str, list]:
+        seeds = {k: table[k] for k in ("seeds", "replicates") if k in table}
+        rest = self.flatten({k: v for k, v in table.items() if k not in seeds}, "sweep")
+        if len(seeds) == 2:
+            self.fail("sweep.replicates", "seeds and replicates exclude each other; give "
+                                          "either seeds = [...] or replicates = N")
+        out: dict[str, list] = {}
+        for k, values in rest.items():
+            self.param(schema, "sweep", k, extra=("seeds", "replicates"))
+            out[k] = self.values(schema, k, values)
+        if seeds:
+            (key, value), = seeds.items()
+            if SEED not in schema:
+                self.fail(f"sweep.{key}", f"scenario {self.scenario!r} has no {SEED!r} "
+                                          "parameter to vary")
+            if SEED in out:
+                self.fail(f"sweep.{key}", f"{key} and \"{SEED}\" both set the packing seeds; "
+                                          "give only one of them")
+            if key == "replicates":
+                if isinstance(value, bool) or not isinstance(value, int):
+                    self.fail("sweep.replicates", "must be an integer >= 1 (the number of "
+                                                  f"seeds 0..N-1), got {_describe(value)}")
+                if value < 1:
+                    self.fail("sweep.replicates", f"must be an integer >= 1, got {value}")
+                out[SEED] = [schema[SEED].check(SEED, i) for i in range(value)]
+            else:
+                out[SEED] = self.values(schema, SEED, value, key="seeds")
+        for k in out:
+            if k in overrides:
+                key = next(iter(seeds)) if k == SEED and seeds else k
+                self.fail(f"sweep.{key}", f"{k} is both set in [parameters] and swept in "
+                                          "[sweep]; set it in one place only")
+        return out
+
+    def values(self, schema: dict, name: str, values, key: str | None = None) -> list:
+        key = key or name
+        if not isinstance(values, list) or not values:
+            got = "an empty list" if values == [] else _describe(values)
+            self.fail(f"sweep.{key}", f"must be a non-empty list of values "
+                                      f"(e.g. [{schema[name].default!r}]), got {got}")
+        out = []
+        for i, v in enumerate(values):
+            c = self.check(schema, "sweep", name, v, where=f" (item {i + 1} of the list)",
+                           key=key)
+            if c in out:
+                self.fail(f"sweep.{key}", f"duplicate value {v!r} (item {i + 1} of the list "
+                                          f"repeats item {out.index(c) + 1}); list each "
+                                          "value once")
+            out.append(c)
+        return out
+
+    def points(self, scenario: str, overrides: dict, sweep: dict) -> tuple[list, list]:
+        names = list(sweep)
+        points, varied = [], []
+        for i, combo in enumerate(itertools.product(*sweep.values())):
+            v = dict(zip(names, combo))
+            try:
+                points.append(resolve(scenario, {**overrides, **v}))
+            except ValueError as exc:
+                if v:
+                    values = ", ".join(f"{k}={x!r}" for k, x in v.items())
+                    where = f"sweep (point {i + 1}: {values})"
+                else:
+                    where = "parameters"
+                self.fail(where, str(exc))
+            varied.append(v)
+        return points, varied
+
+    def run(self, table: dict, points: list) -> dict:
+        self.unknown_keys(table, "run", RUN_KEYS)
+        every = self.integer(table, "run", "checkpoint_every", None, 1)
+        if every is None:
+            defaults = {_default_checkpoint(p) for p in points}
+            every = defaults.pop() if len(defaults) == 1 else None
+        run = {
+            "ranks": self.integer(table, "run", "ranks", 1, 1),
+            "checkpoint_every": every,
+            "max_parallel": self.integer(table, "run", "max_parallel", os.cpu_count() or 1, 1),
+        }
+        slurm = self.table(table, "run.slurm")
+        self.unknown_keys(slurm, "run.slurm", SLURM_KEYS)
+        time = slurm.get("time", "01:00:00")
+        try:
+            seconds = parse_slurm_time(time)
+        except ValueError as exc:
+            self.fail("run.slurm.time", str(exc))
+        if isinstance(time, datetime.time):
+            time = time.strftime("%H:%M:%S")
+        signal = self.integer(slurm, "run.slurm", "signal_seconds", 120, 1)
+        if signal >= seconds:
+            self.fail("run.slurm.signal_seconds", f"must be less than the time limit "
+                                                  f"({seconds} s), got {signal}")
+        run["slurm"] = {
+            "time": str(time).strip(),
+            "time_seconds": seconds,
+            "partition": self.string(slurm, "run.slurm", "partition", default=""),
+            "account": self.string(slurm, "run.slurm", "account", default=""),
+            "signal_seconds": signal,
+            "array_limit": self.integer(slurm, "run.slurm", "array_limit", 0, 0),
+        }
+        return run
+
+
+def load_experiment(path) -> Experiment:
+    """Read and validate an experiment: ``path`` is its directory (holding experiment.toml) or
+    the .toml file itself. Raises ExperimentError (one line naming the file and key)."""
+    p = Path(path)
+    if p.is_dir():
+        file = p / FILENAME
+        if not file.is_file():
+            raise ExperimentError(f"{file}: no such file (an experiment directory must "
+                                  f"contain {FILENAME})")
+    elif p.is_file():
+        file = p
+    elif p.suffix == ".toml":
+        raise ExperimentError(f"{p}: no such file (expected an experiment directory or its "
+                              f"{FILENAME})")
+    else:
+        raise ExperimentError(f"{p}: no such directory (expected an experiment directory "
+                              f"containing {FILENAME}, or the .toml file itself)")
+    try:
+        with open(file, "rb") as fh:
+            data = tomllib.load(fh)
+    except tomllib.TOMLDecodeError as exc:
+        raise ExperimentError(f"{file}: TOML syntax error: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ExperimentError(f"{file}: not UTF-8 text ({exc.reason} at byte "
+                              f"{exc.start}); TOML files must be UTF-8") from None
+    except OSError as exc:
+        raise ExperimentError(f"{file}: cannot read: {exc.strerror or exc}") from None
+    exp = _Loader(str(file)).load(data, file.parent.resolve())
+    object.__setattr__(exp, "path", file.resolve())
+    return exp
