@@ -205,3 +205,23 @@ def test_every_command_has_help(cmd, tmp_path):
     r = cli(cmd, "--help", root=tmp_path) if cmd != "esys" else subprocess.run(
         [sys.executable, "-m", "dembatch.cli", cmd, "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "Usage" in r.stdout
+
+
+@pytest.mark.parametrize("sig", [signal.SIGUSR1, signal.SIGINT])
+def test_usr1_and_int_checkpoint_and_exit_75(sig, tmp_path):
+    root = tmp_path / "jobs"
+    exp = experiment(tmp_path, steps=200000)
+    cli("submit", str(exp), "--scheduler", "none", root=root)
+    proc = popen("run", "job1", root=root)
+    deadline = time.time() + 120
+    while (state(root / "job1").get("step") or 0) < 1 and time.time() < deadline:
+        time.sleep(0.05)
+    while state(root / "job1").get("status") != "running" and time.time() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    proc.send_signal(sig)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == EXIT_INTERRUPTED, out
+    st = state(root / "job1")
+    assert st["status"] == "interrupted" and 0 < st["checkpoint_step"] < 200000
+    assert (root / "job1" / f"ckpt_{st['checkpoint_step']:012d}.h5").exists()
