@@ -225,3 +225,23 @@ def test_usr1_and_int_checkpoint_and_exit_75(sig, tmp_path):
     st = state(root / "job1")
     assert st["status"] == "interrupted" and 0 < st["checkpoint_step"] < 200000
     assert (root / "job1" / f"ckpt_{st['checkpoint_step']:012d}.h5").exists()
+
+
+def test_ctrl_c_on_local_submit_checkpoints_every_job(tmp_path):
+    root = tmp_path / "jobs"
+    exp = experiment(tmp_path, steps=200000, cohesions=(50.0, 100.0))
+    proc = popen("submit", str(exp), root=root)
+    deadline = time.time() + 120
+    while time.time() < deadline and not all(
+            (root / j / "state.json").exists() and (state(root / j).get("step") or 0) > 0
+            for j in ("job1", "job2")):
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    proc.communicate(timeout=120)
+    assert proc.returncode == 130
+    for j in ("job1", "job2"):
+        st = state(root / j)
+        assert st["status"] == "interrupted", st
+        assert st["checkpoint_step"] and st["checkpoint_step"] == st["step"]
+    st = json.loads(cli("status", "--json", root=root).stdout)
+    assert [s["status"] for s in st] == ["interrupted", "interrupted"]
