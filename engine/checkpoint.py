@@ -74,6 +74,7 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
                         "step": sim.step, "time": sim.time, "dt": sim.dt,
                         "particle_type": sim.particle_type, "started": sim.started,
                         "needs_rebuild": sim._needs_rebuild, "n_removed": sim.n_removed,
+                        "removed_mass": sim.removed_mass,
                         "meta": json.dumps(meta or {}), "rng": "none (the engine draws no "
                         "random numbers during a run)"})
         d = f.create_group("domain")
@@ -291,6 +292,7 @@ def _load(f, path, scenario):
             sim.savers.append(Saver(spec["name"], spec["spec"], Schedule(b, e, i), None))
     sim.step = int(f.attrs["step"])
     sim.n_removed = int(f.attrs["n_removed"])
+    sim.removed_mass = float(f.attrs.get("removed_mass", 0.0))
     sim._started = bool(f.attrs["started"])
     sim._needs_rebuild = bool(f.attrs["needs_rebuild"])
     sim.checkpoint_meta = json.loads(f.attrs.get("meta", "{}"))

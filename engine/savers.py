@@ -140,11 +140,24 @@ def make_quantity(spec: dict):
     if kind == "wall_vector":
         walls = list(spec["walls"])
         return lambda sim: wall_vector(sim, walls, field)
+    if kind == "discharge":
+        level = float(spec["y"])
+        return lambda sim: discharge(sim, level)
     raise ValueError(f"unknown saver kind {kind!r}")
 
 
+def discharge(sim, level: float) -> np.ndarray:
+    """(number, mass) of particles below y = level, plus those removed from the domain."""
+    p = sim.particles
+    below = p.pos[:, 1] < level
+    return np.array([float(below.sum()) + sim.n_removed,
+                     float(p.mass[below].sum()) + sim.removed_mass])
+
+
 def quantity_width(sim, spec: dict) -> int:
-    return 3 * len(spec["walls"]) if spec["kind"] == "wall_vector" else 1
+    if spec["kind"] == "wall_vector":
+        return 3 * len(spec["walls"])
+    return 2 if spec["kind"] == "discharge" else 1
 
 
 class Saver:

@@ -131,6 +131,7 @@ class Simulation:
         self.savers: list = []
         self.step = 0
         self.n_removed = 0
+        self.removed_mass = 0.0
         self._needs_rebuild = True
         self._started = False
         self._ctx = None
@@ -349,6 +350,7 @@ class Simulation:
         inside = d.kept(p.pos, self.neighbours.grid_spacing)
         if not inside.all():
             self.n_removed += int((~inside).sum())
+            self.removed_mass += float(p.mass[~inside].sum())
             p.keep(inside)
         self.neighbours.build(p.pos, p.rad, p.id, d)
         for g in self.bond_groups + self.pair_groups + self.wall_groups:

@@ -4,10 +4,10 @@ parameters with defaults — the tutorial's values — types and ranges, dotted 
 records)."""
 from __future__ import annotations
 
-from engine.scenarios import ucs
+from engine.scenarios import hopper, shearcell, ucs
 from engine.scenarios.schema import Param
 
-SCENARIOS = {"ucs": ucs}
+SCENARIOS = {"ucs": ucs, "shearcell": shearcell, "hopper": hopper}
 
 __all__ = ["SCENARIOS", "Param", "resolve"]
 
