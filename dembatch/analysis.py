@@ -1,4 +1,8 @@
-"""Analysis of UCS experiments: stress-strain curves, UCS, Young's modulus, bond breakage.
+"""Analysis of UCS, shear-cell and hopper experiments.
+
+UCS: stress-strain curves, UCS, Young's modulus, bond breakage. Shear cell: bulk friction
+mu_bulk(t), its steady mean and sd, dilation. Hopper: discharge curves, steady discharge rate,
+t50/t90 and Beverloo's law over an outlet-size sweep.
 
 A job directory ``<root>/<job_id>/`` (written by the jobs layer) holds ``spec.json`` (job_id,
 experiment, scenario, params, varied, hash, run, dembatch_version, git_commit), ``state.json``
@@ -11,9 +15,14 @@ Functions:
 - :func:`read_series` - series.h5 as ``{name: (steps, values)}``
 - :func:`ucs_curve` - strain, stress and step of each saved row (tutorial eqs 3.2 and 3.4)
 - :func:`ucs_metrics` - UCS, strain at peak, Young's modulus, fractions of bonds broken
-- :func:`analyse_job` - one job directory -> one row (dict)
+- :func:`shear_curve`, :func:`shear_window`, :func:`shear_metrics` - shear cell (tutorial 3.4)
+- :func:`hopper_curve`, :func:`hopper_metrics`, :func:`bulk_density`, :func:`beverloo_fit`,
+  :func:`beverloo_law` - hopper (tutorial 3.1)
+- :func:`read_series_attrs` - the attributes of each series group of a series.h5
+- :func:`analyse_job` - one job directory -> one row (dict); branches on spec["scenario"]
 - :func:`analyse` - an experiment (or a list of jobs) -> results.csv, summary.csv, summary.md
-  and PNG plots in ``<root>/analysis/<experiment>/``
+  and PNG plots in ``<root>/analysis/<experiment>/`` (plus beverloo.csv/.md/.png for a hopper
+  sweep of outlet.size); the jobs of one call must share a scenario
 - :func:`summary_table` - the summary.md text of an analysis directory
 
 Units are whatever the inputs use (the tutorial's are unit-free). Every file is written
