@@ -1213,19 +1213,38 @@ def _beverloo_lines(fits: list[dict], group_names: list[str]) -> list[str]:
 
 def analyse(root: str | os.PathLike, experiment: str | None = None,
             job_ids: Iterable[str] | None = None, window=DEFAULT_WINDOW,
-            out_dir: str | os.PathLike | None = None) -> Path:
+            out_dir: str | os.PathLike | None = None, *, window_steps=None,
+            fit_window=None) -> Path:
     """Analyse the jobs of ``experiment`` (every ``<root>/<id>/spec.json`` naming it) or the
-    given ``job_ids`` and write into ``<root>/analysis/<experiment>/`` (or ``out_dir``):
+    given ``job_ids`` and write into ``<root>/analysis/<experiment>/`` (or ``out_dir``).
+
+    The jobs must share a scenario (``spec["scenario"]``: ucs - the default -, shearcell or
+    hopper); jobs of several scenarios raise ValueError (analyse each scenario's jobs in a
+    call of its own). ``window`` (UCS modulus fit fractions), ``window_steps`` (shear-cell
+    steady window in steps) and ``fit_window`` (hopper rate-fit fractions): see
+    :func:`analyse_job`. Files:
 
     - results.csv: one row per job - job_id, the varied parameters (one column each), the
-      metrics (empty unless done), status, hash, dembatch_version, git_commit, steps, ranks,
-      window, note
+      scenario's metrics (empty unless done), status, hash, dembatch_version, git_commit,
+      steps, ranks, window (UCS/hopper: fractions ``lo-hi``; shear cell: steps
+      ``first-last``), note. Metrics: ucs - ucs, youngs_modulus, strain_at_peak,
+      bonds_broken_at_peak, bonds_broken_end; shearcell - mu_mean, mu_sd, dilation,
+      shear_strain_end, mu_points; hopper - discharge_rate, t50, t90, discharged_mass,
+      discharged_count, bulk_density, symmetry, fit_t_start, fit_t_end, fit_points
     - summary.csv / summary.md: per group of the swept parameters other than packing.seed,
-      n (analysed jobs), n_jobs, and mean and sd of each metric over the analysed jobs
-    - stress_strain.png: every done job's curve
-    - ucs.png, youngs_modulus.png, strain_at_peak.png, bonds_broken_at_peak.png: metric vs
-      the first swept non-seed parameter (mean ± sd, one line per combination of the other
-      swept non-seed parameters), or vs job id when only seeds are swept
+      n (analysed jobs), n_jobs, and mean and sd of each summarised metric over the analysed
+      jobs (shearcell: mu_mean, mu_sd, dilation, shear_strain_end; hopper: discharge_rate,
+      t50, t90, discharged_mass)
+    - curves: stress_strain.png (ucs), mu_t.png (shearcell: mu_bulk against shear strain, or
+      time if nothing has sheared yet), discharge.png (hopper: mass and count against time)
+    - metric vs the first swept non-seed parameter (mean ± sd, one line per combination of
+      the other swept non-seed parameters, or vs job id when only seeds are swept):
+      ucs.png, youngs_modulus.png, strain_at_peak.png, bonds_broken_at_peak.png (ucs);
+      mu_mean.png, dilation.png (shearcell); discharge_rate.png (hopper)
+    - hopper sweeps of outlet.size: beverloo.csv, beverloo.md, beverloo.png - Beverloo's law
+      fitted (:func:`beverloo_fit`) to the done jobs, one fit per combination of the swept
+      parameters that are not in the law (outlet size, radii, gravity, bulk density,
+      symmetry, seed); fitted when >= 3 distinct outlet sizes have a valid rate
 
     Returns the output directory.
     """
@@ -1235,7 +1254,18 @@ def analyse(root: str | os.PathLike, experiment: str | None = None,
     dirs = _find_jobs(root, experiment, job_ids)
     if not dirs:
         raise FileNotFoundError(f"no jobs of experiment {experiment!r} under {root}")
-    rows = [analyse_job(d, window) for d in dirs]
+    scenarios: dict[str, list[str]] = {}
+    for d in dirs:
+        scenarios.setdefault(_scenario(_read_json(d / "spec.json")), []).append(d.name)
+    if len(scenarios) > 1:
+        listing = "; ".join(f"{sc}: {', '.join(ids)}" for sc, ids in scenarios.items())
+        raise ValueError(f"jobs of several scenarios ({listing}); analyse each scenario's "
+                         f"jobs separately")
+    scenario = next(iter(scenarios))
+    conf = SCENARIOS.get(scenario, SCENARIOS["ucs"])
+    columns, summarised = conf["columns"], conf["summary"]
+    rows = [analyse_job(d, window, window_steps=window_steps, fit_window=fit_window)
+            for d in dirs]
     if experiment is None:
         exps = {r["experiment"] for r in rows}
         if len(exps) == 1 and None not in exps:
@@ -1251,37 +1281,59 @@ def analyse(root: str | os.PathLike, experiment: str | None = None,
     varied = _varied_names(rows)
     group_names = [n for n in varied if n != SEED_PARAM]
 
-    header = ["job_id"] + varied + list(METRICS) + ["status", "hash"] + list(PROVENANCE)
+    header = ["job_id"] + varied + list(columns) + ["status", "hash"] + list(PROVENANCE)
     header.append("note")
     table = []
     for r in rows:
         m = r["metrics"] or {}
         p = r["provenance"]
         table.append([r["job_id"]] + [r["varied"].get(n) for n in varied]
-                     + [m.get(k) for k in METRICS] + [r["status"], r["hash"]]
+                     + [m.get(k) for k in columns] + [r["status"], r["hash"]]
                      + [p["dembatch_version"], p["git_commit"], p["steps"], p["ranks"],
                         _window_str(p["window"]), r["note"]])
     _atomic_write(out / "results.csv", _csv_text(header, table))
 
-    summary = _summarise(rows, group_names)
+    summary = _summarise(rows, group_names, summarised)
     s_header = list(group_names) + ["n", "n_jobs"]
-    for m in METRICS:
+    for m in summarised:
         s_header += [f"{m}_mean", f"{m}_sd"]
     s_header += ["window", "jobs"]
     s_rows = []
     for s in summary:
         cells = list(s["key"]) + [s["n"], s["n_jobs"]]
-        for m in METRICS:
+        for m in summarised:
             cells += list(s[m])
-        cells += [_window_str(window), " ".join(map(str, s["jobs"]))]
+        cells += [" ".join(s["windows"]), " ".join(map(str, s["jobs"]))]
         s_rows.append(cells)
     _atomic_write(out / "summary.csv", _csv_text(s_header, s_rows))
-    _atomic_write(out / "summary.md",
-                  _summary_md(experiment, rows, summary, group_names, window))
 
-    _plot_curves(rows, out / "stress_strain.png", experiment)
+    method, extra = None, []
+    if scenario == "shearcell":
+        method = ("mu_bulk = mean |Fx| / mean |Fy| of the two walls, mean and sd over the "
+                  "steady window (steps in results.csv), dilation = top-wall rise from the "
+                  "shear start to the end of the window")
+    elif scenario == "hopper":
+        fracs = sorted({_window_str(r["provenance"]["window"]) for r in rows})
+        method = (f"discharge rate = slope of discharged mass against time where the mass "
+                  f"is between {' / '.join(fracs)} of its final value; t50/t90 when 50 %/90 % "
+                  f"of the initial mass (if recorded, else the final discharged mass) had "
+                  f"passed")
+        if BEVERLOO_PARAM in varied:
+            fits, b_groups = _beverloo_fits(rows, varied)
+            _write_beverloo(out, experiment, fits, b_groups)
+            extra = _beverloo_lines(fits, b_groups)
+    _atomic_write(out / "summary.md",
+                  _summary_md(experiment, rows, summary, group_names, window, summarised,
+                              method, extra))
+
+    if scenario == "shearcell":
+        _plot_mu(rows, out / "mu_t.png", experiment)
+    elif scenario == "hopper":
+        _plot_discharge(rows, out / "discharge.png", experiment)
+    else:
+        _plot_curves(rows, out / "stress_strain.png", experiment)
     x_name = group_names[0] if group_names else None
-    for m in PLOTTED_METRICS:
+    for m in conf["plotted"]:
         _plot_metric(rows, m, x_name, group_names[1:], out / f"{m}.png", experiment)
     return out
 
@@ -1291,5 +1343,6 @@ def summary_table(out_dir: str | os.PathLike) -> str:
     return (Path(out_dir) / "summary.md").read_text(encoding="utf-8")
 
 
-__all__ = ["analyse", "analyse_job", "read_series", "summary_table", "ucs_curve",
-           "ucs_metrics"]
+__all__ = ["analyse", "analyse_job", "beverloo_fit", "beverloo_law", "bulk_density",
+           "hopper_curve", "hopper_metrics", "read_series", "read_series_attrs", "shear_curve",
+           "shear_metrics", "shear_window", "summary_table", "ucs_curve", "ucs_metrics"]
