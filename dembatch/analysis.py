@@ -1020,6 +1020,11 @@ def _plot_metric(rows: list[dict], metric: str, x_name: str | None, other_names:
     _save_png(fig, path)
 
 
+def _outline():
+    from matplotlib import patheffects
+    return [patheffects.withStroke(linewidth=3.5, foreground="k")]
+
+
 def _plot_mu(rows: list[dict], path: Path, experiment: str) -> None:
     """mu_bulk against shear strain (against time if no job has sheared yet)."""
     fig = _new_figure()
@@ -1035,8 +1040,8 @@ def _plot_mu(rows: list[dict], path: Path, experiment: str) -> None:
         if m is not None and math.isfinite(m["mu_mean"]):
             sel = (c["steps"] >= m["window"][0]) & (c["steps"] <= m["window"][1])
             if sel.any():
-                ax.plot([x[sel][0], x[sel][-1]], [m["mu_mean"]] * 2, "--", lw=1.5,
-                        color=line[0].get_color())
+                ax.plot([x[sel][0], x[sel][-1]], [m["mu_mean"]] * 2, "--", lw=2.0,
+                        color=line[0].get_color(), zorder=3, path_effects=_outline())
     if done:
         ax.legend(fontsize="x-small", ncol=1 if len(done) <= 12 else 2)
     else:
@@ -1315,7 +1320,8 @@ def analyse(root: str | os.PathLike, experiment: str | None = None,
     elif scenario == "hopper":
         fracs = sorted({_window_str(r["provenance"]["window"]) for r in rows})
         method = (f"discharge rate = slope of discharged mass against time where the mass "
-                  f"is between {' / '.join(fracs)} of its final value; t50/t90 when 50 %/90 % "
+                  f"lies within the fractions {' / '.join(fracs)} of its final value; t50/t90 "
+                  f"when 50 %/90 % "
                   f"of the initial mass (if recorded, else the final discharged mass) had "
                   f"passed")
         if BEVERLOO_PARAM in varied:

@@ -19,7 +19,7 @@ CHUNK = 4096
 
 
 class SeriesSink:
-    def __init__(self, series: "SeriesFile", name: str, width: int):
+    def __init__(self, series: "SeriesFile", name: str, width: int, attrs: dict | None = None):
         self.series = series
         self.name = name
         self.width = width
@@ -34,6 +34,8 @@ class SeriesSink:
         elif g["value"].shape[1] != width:
             raise ValueError(f"{series.path}: series {name!r} has {g['value'].shape[1]} "
                              f"columns, the saver gives {width}")
+        for k, v in (attrs or {}).items():
+            g.attrs[k] = v
 
     def write(self, step: int, value) -> None:
         self.steps.append(step)
@@ -63,9 +65,10 @@ class SeriesFile:
         self.h5 = h5py.File(self.path, "a")
         self.sinks: dict[str, SeriesSink] = {}
 
-    def sink(self, name: str, width: int) -> SeriesSink:
+    def sink(self, name: str, width: int, attrs: dict | None = None) -> SeriesSink:
+        """The sink of series ``name``; ``attrs`` are stored on its HDF5 group."""
         if name not in self.sinks:
-            self.sinks[name] = SeriesSink(self, name, width)
+            self.sinks[name] = SeriesSink(self, name, width, attrs)
         return self.sinks[name]
 
     def truncate_after(self, step: int) -> None:
@@ -102,7 +105,7 @@ def attach(sim, series: SeriesFile) -> None:
     """Give every saver of ``sim`` a sink in ``series`` (named after the saver)."""
     for s in sim.savers:
         if hasattr(s, "spec"):
-            s.sink = series.sink(s.name, quantity_width(sim, s.spec))
+            s.sink = series.sink(s.name, quantity_width(sim, s.spec), s.spec.get("attrs"))
 
 
 def export_esys(series_path: str, name: str, out_path: str, fmt: str = "SUM") -> None:

@@ -6,7 +6,8 @@ corner at x, z < -block.width/2 + outlet.size/2 (a quarter of a full hopper whos
 outlet.size wide; the walls at x = -w/2 and z = -w/2 are the symmetry planes), inside four
 planar walls; gravity pulls it down and out. LinDamping. Recorded every time.save_every steps:
 "discharge" = (number, mass) of the particles that have passed below the floor, including those
-that have since left the domain and been removed.
+that have since left the domain and been removed; its HDF5 group carries initial_mass,
+initial_volume (the block's) and initial_count, so the analysis knows the bulk density.
 """
 from __future__ import annotations
 
@@ -109,6 +110,8 @@ def build(p: dict) -> Simulation:
     sim.add_interaction(GravityPrms("gravity", (0.0, -p["gravity"], 0.0)))
     sim.add_interaction(LinDampingPrms("viscosity", p["damping.viscosity"],
                                        p["damping.max_iterations"]))
-    sim.savers.append(Saver("discharge", {"kind": "discharge", "y": 0.0},
+    attrs = {"initial_mass": float(sim.particles.mass.sum()),
+             "initial_volume": float(w * hb * w), "initial_count": int(sim.particles.n)}
+    sim.savers.append(Saver("discharge", {"kind": "discharge", "y": 0.0, "attrs": attrs},
                             Schedule(0, p["time.steps"], p["time.save_every"]), None))
     return sim
