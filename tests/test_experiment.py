@@ -236,7 +236,7 @@ def test_missing_scenario(tmp_path):
 
 def test_unknown_scenario_lists_known(tmp_path):
     bad(tmp_path, '[experiment]\nscenario = "shear"\n', "experiment.scenario",
-        r"unknown scenario 'shear' \(known: ucs\)")
+        r"unknown scenario 'shear' \(known: ucs, shearcell, hopper\)")
 
 
 def test_scenario_wrong_type(tmp_path):
