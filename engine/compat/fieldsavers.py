@@ -1,8 +1,9 @@
 """ESyS field savers (createFieldSaver) writing ESyS's ASCII formats (seed Appendix C).
 
-Supported: ParticleScalarFieldSaverPrms (e_kin, e_kin_linear, e_kin_rot; SUM or MAX),
-InteractionScalarFieldSaverPrms (count, potential_energy; SUM or MAX) and
-WallVectorFieldSaverPrms (Position, Force; RAW_SERIES). Number formats are ESyS's: particle
+Supported: ParticleScalarFieldSaverPrms (e_kin, e_kin_linear, e_kin_rot; SUM),
+InteractionScalarFieldSaverPrms (count, potential_energy; SUM) and
+WallVectorFieldSaverPrms (Position, Force; RAW_SERIES); anything else fails with a one-line
+UnsupportedEsysCall. Number formats are ESyS's: particle
 scalars %g, interaction scalars and wall vectors %.10e; a RAW_SERIES row has each wall's three
 components followed by a blank, like ESyS's.
 """
@@ -78,11 +79,9 @@ class ParticleScalarFieldSaverPrms(_SaverPrms):
         if self.fieldName not in PARTICLE_SCALARS:
             raise unsupported(f"ParticleScalarFieldSaverPrms fieldName={self.fieldName!r}",
                               "supported: " + ", ".join(PARTICLE_SCALARS))
-        if self.fileFormat not in ("SUM", "MAX"):
+        if self.fileFormat != "SUM":
             raise unsupported(f"ParticleScalarFieldSaverPrms fileFormat={self.fileFormat!r}",
                               "supported: SUM")
-        if self.fileFormat == "MAX":
-            raise unsupported("ParticleScalarFieldSaverPrms fileFormat='MAX'")
         spec = {"kind": "particle_scalar", "field": self.fieldName}
         return Saver(self.fileName, spec, self.schedule(), TextSink(self.fileName, _g))
 
