@@ -67,13 +67,16 @@ class LocalScheduler:
                     if rc is not None:
                         codes[jid] = rc
                         del running[jid]
+                        if tty:
+                            sys.stdout.write("\r" + " " * 80 + "\r")
                         self.echo(f"{jid}: {j.read_state().get('status')} (exit {rc})")
                 if time.time() - last_line > (1.0 if tty else 30.0) and running:
                     parts = []
                     for jid, (_, j) in running.items():
                         st = j.read_state()
-                        tot = st.get("total_steps") or 1
-                        parts.append(f"{jid} {100.0 * (st.get('step') or 0) / tot:5.1f}%")
+                        frac = min(1.0, (st.get("step") or 0) / (st.get("total_steps") or 1))
+                        bar = "#" * int(10 * frac)
+                        parts.append(f"{jid} [{bar:<10s}] {100.0 * frac:5.1f}%")
                     line = "running: " + "  ".join(parts) + \
                         (f"  (+{len(queue)} queued)" if queue else "")
                     if tty:

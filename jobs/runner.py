@@ -24,7 +24,7 @@ EXIT_FAILED = 1
 EXIT_INTERRUPTED = 75     # EX_TEMPFAIL: the scheduler layer requeues on it
 EXIT_LOCKED = 73          # EX_CANTCREAT: another runner holds the job
 
-HEARTBEAT_SECONDS = 5.0
+HEARTBEAT_SECONDS = 1.0  # how often state.json gets the current step
 
 
 class _Signals:
