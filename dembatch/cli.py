@@ -161,14 +161,25 @@ def submit(experiment_dir, scheduler, pretend, max_parallel, root):
                f"{', '.join(j.id for j in created) or 'none'}; already there: "
                f"{len(existing)} (jobs root {r})")
     todo = [j for j in created + existing if j.effective_status() in ("pending", "interrupted")]
+    for j in todo:
+        (j.path / "cancel").unlink(missing_ok=True)
     if scheduler == "none":
         return
     if scheduler == "local":
         _run_local(r, todo, max_parallel or exp.run.get("max_parallel"))
         return
-    from dembatch.schedulers import SlurmScheduler
-    todo = [j for j in todo if not j.read_state().get("scheduler_job_id")
-            or j.effective_status() == "interrupted"]
+    from dembatch.schedulers import SlurmScheduler, slurm_queue
+    queue = slurm_queue()
+
+    def queued(j) -> bool:
+        sid = j.read_state().get("scheduler_job_id")
+        if not sid:
+            return False
+        if queue is None:            # squeue unavailable: do not risk a second submission
+            return j.effective_status() != "interrupted" or j.is_locked()
+        return sid in queue or j.is_locked()
+
+    todo = [j for j in todo if not queued(j)]
     if not todo:
         click.echo("nothing to submit: every job is done, running or already queued")
         return
@@ -213,7 +224,10 @@ def resume(job_ids, all_, max_parallel, root):
             click.echo(f"{j.id}: running ({j.lock_holder()}), left alone")
         elif st == "done":
             click.echo(f"{j.id}: done")
+        elif all_ and (j.path / "cancel").exists():
+            click.echo(f"{j.id}: cancelled; resume it by name to continue")
         else:
+            (j.path / "cancel").unlink(missing_ok=True)
             todo.append(j)
     _run_local(r, todo, max_parallel)
 
@@ -254,9 +268,13 @@ def status(experiment, as_json, root):
     import json
     import time
 
+    from dembatch.schedulers import slurm_queue
     from jobs.jobdir import JobRoot
     rows = []
-    for j in JobRoot(_root(root)).jobs():
+    all_jobs = JobRoot(_root(root)).jobs()
+    queue = slurm_queue() if any(j.read_state().get("scheduler_job_id") for j in all_jobs) \
+        else {}
+    for j in all_jobs:
         spec = j.spec
         if experiment and spec.get("experiment") != experiment:
             continue
@@ -269,20 +287,83 @@ def status(experiment, as_json, root):
                      "step": st.get("step") or 0, "total_steps": total,
                      "checkpoint_age_s": None if age is None else round(age, 1),
                      "attempts": st.get("attempts"), "scheduler_job_id":
-                     st.get("scheduler_job_id"), "last_error": st.get("last_error")})
+                     st.get("scheduler_job_id"), "last_error": st.get("last_error"),
+                     "slurm": _slurm_view(st.get("scheduler_job_id"), queue)})
     if as_json:
         click.echo(json.dumps(rows, indent=1))
         return
     if not rows:
         click.echo("no jobs" + (f" of experiment {experiment}" if experiment else ""))
         return
+    slurm = any(r["scheduler_job_id"] for r in rows)
     click.echo(f"{'job':8s} {'experiment':14s} {'status':12s} {'progress':>8s} {'step':>9s} "
-               f"{'ckpt age':>9s}  varied")
+               f"{'ckpt age':>9s}  " + ("slurm            " if slurm else "") + "varied")
     for r in rows:
         age = "-" if r["checkpoint_age_s"] is None else f"{r['checkpoint_age_s']:.0f}s"
         varied = " ".join(f"{k}={v}" for k, v in r["varied"].items())
+        sl = f"{(r['slurm'] or '-')[:16]:16s} " if slurm else ""
         click.echo(f"{r['job_id']:8s} {str(r['experiment'])[:14]:14s} {r['status']:12s} "
-                   f"{r['progress']:7.1f}% {r['step']:9d} {age:>9s}  {varied}")
+                   f"{r['progress']:7.1f}% {r['step']:9d} {age:>9s}  {sl}{varied}")
+
+
+def _slurm_view(sid, queue) -> str | None:
+    """SLURM's word on a job's task: its squeue state, "gone" once it left the queue, or
+    "unknown" when squeue did not answer."""
+    if not sid:
+        return None
+    if queue is None:
+        return "unknown"
+    return f"{sid} {queue[sid]}" if sid in queue else f"{sid} gone"
+
+
+@main.command("slurm-mark", hidden=True)
+@click.argument("job_id")
+@click.argument("scheduler_job_id")
+@ROOT_OPTION
+def slurm_mark(job_id, scheduler_job_id, root):
+    """Record the SLURM task that will continue a job (used by the sbatch script)."""
+    from jobs.jobdir import JobRoot
+    JobRoot(_root(root)).job(job_id).update_state(scheduler_job_id=scheduler_job_id)
+
+
+@main.command()
+@click.argument("targets", nargs=-1, required=True)
+@ROOT_OPTION
+def cancel(targets, root):
+    """Stop jobs (TARGETS: job ids or experiment names): queued SLURM tasks are scancel'ed,
+    a running runner gets SIGTERM and checkpoints (resume continues it)."""
+    import shutil
+    import signal as sig
+    import socket
+    import subprocess
+
+    from dembatch.schedulers import slurm_queue
+    from jobs.jobdir import JobRoot
+    jr = JobRoot(_root(root))
+    jobs = [j for j in jr.jobs() if j.id in targets or j.spec.get("experiment") in targets]
+    unknown = [t for t in targets if not any(j.id == t or j.spec.get("experiment") == t
+                                             for j in jobs)]
+    if unknown:
+        _fail(f"no job or experiment {', '.join(unknown)} in {jr.path}", 2)
+    queue = slurm_queue() or {}
+    scancel = shutil.which("scancel")
+    for j in jobs:
+        (j.path / "cancel").write_text("cancelled by dembatch cancel\n")
+        st = j.read_state()
+        sid = st.get("scheduler_job_id")
+        if sid and sid in queue and scancel:
+            subprocess.run([scancel, sid], capture_output=True, timeout=30)
+            if not j.is_locked():
+                j.update_state(scheduler_job_id=None)
+            click.echo(f"{j.id}: SLURM task {sid} cancelled")
+        if j.is_locked() and st.get("pid") and st.get("host") == socket.gethostname():
+            try:
+                os.kill(int(st["pid"]), sig.SIGTERM)
+                click.echo(f"{j.id}: runner {st['pid']} asked to checkpoint and stop")
+            except ProcessLookupError:
+                pass
+        elif not (sid and sid in queue):
+            click.echo(f"{j.id}: {j.effective_status()}, nothing to cancel")
 
 
 @main.command()

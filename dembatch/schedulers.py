@@ -4,8 +4,9 @@ LocalScheduler runs `dembatch run JOB` subprocesses, at most max_parallel at onc
 progress line; Ctrl-C (SIGINT) or SIGTERM makes every running job checkpoint and stop (they can
 be resumed). SlurmScheduler writes an sbatch job-array script (one array task per job, the
 task index mapped to a job id through a manifest file in the jobs root), asks SLURM to send
-SIGUSR1 some time before the limit, and requeues a task whose runner exits with
-EXIT_INTERRUPTED.
+SIGUSR1 some time before the limit, and resubmits just the task whose runner exits with
+EXIT_INTERRUPTED (a new allocation continues from the checkpoint; SLURM's own requeue would
+hold it for two minutes). ``slurm_queue`` reads SLURM's view (squeue) with a timeout.
 """
 from __future__ import annotations
 
@@ -126,7 +127,8 @@ class SlurmScheduler:
     def __init__(self, root: Path):
         self.root = Path(root)
 
-    def script(self, experiment: str, jobs: list[JobDir], run: dict, manifest: Path) -> str:
+    def script(self, experiment: str, jobs: list[JobDir], run: dict, manifest: Path,
+               script: Path) -> str:
         slurm = run.get("slurm", {})
         ranks = int(run.get("ranks", 1))
         limit = int(slurm.get("array_limit", 0) or 0)
@@ -145,22 +147,30 @@ class SlurmScheduler:
             lines.append(f"#SBATCH --partition={slurm['partition']}")
         if slurm.get("account"):
             lines.append(f"#SBATCH --account={slurm['account']}")
-        run_cmd = " ".join(shlex.quote(c) for c in [sys.executable, "-m", "dembatch.cli", "run"])
+        py = shlex.quote(sys.executable)
+        root = shlex.quote(str(self.root))
         launcher = f"srun --ntasks={ranks} " if ranks > 1 else ""
         lines += [
             "",
             "# one array task = one dembatch job; the manifest maps task index -> job id",
             f"JOB=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {shlex.quote(str(manifest))})",
-            "# SLURM sends SIGUSR1 to this shell before the time limit: pass it on, so the",
-            "# runner checkpoints and exits with code 75, then requeue this task",
-            f"{launcher}{run_cmd} \"$JOB\" --root {shlex.quote(str(self.root))} &",
+            "# SLURM sends SIGUSR1 to this shell before the time limit (and SIGTERM at it): pass",
+            "# them on, so the runner checkpoints and exits with code 75; the runner ignores",
+            "# USR1 until it has installed its handler",
+            "trap '' USR1",
+            f"{launcher}{py} -m dembatch.cli run \"$JOB\" --root {root} &",
             "child=$!",
-            "trap 'kill -USR1 $child' USR1",
+            "trap 'kill -USR1 $child 2>/dev/null' USR1",
+            "trap 'kill -TERM $child 2>/dev/null' TERM",
             "wait $child",
             "rc=$?",
             "while kill -0 $child 2>/dev/null; do wait $child; rc=$?; done",
-            f"if [ $rc -eq {EXIT_INTERRUPTED} ]; then",
-            "  scontrol requeue \"${SLURM_ARRAY_JOB_ID}_${SLURM_ARRAY_TASK_ID}\"",
+            "# unless `dembatch cancel` asked this job to stop (it leaves a cancel file)",
+            f"if [ $rc -eq {EXIT_INTERRUPTED} ] && [ ! -e {root}/\"$JOB\"/cancel ]; then",
+            "  # continue in a new allocation: resubmit just this task (no requeue delay)",
+            f"  new=$(sbatch --parsable --array=$SLURM_ARRAY_TASK_ID {shlex.quote(str(script))})",
+            f"  {py} -m dembatch.cli slurm-mark \"$JOB\" \"${{new%%;*}}_$SLURM_ARRAY_TASK_ID\" "
+            f"--root {root}",
             "fi",
             "exit $rc",
             "",
@@ -174,11 +184,11 @@ class SlurmScheduler:
         (self.root / "slurm").mkdir(parents=True, exist_ok=True)
         stamp = time.strftime("%Y%m%d-%H%M%S")
         manifest = self.root / "slurm" / f"{experiment}-{stamp}.jobs"
-        text = self.script(experiment, jobs, run, manifest)
+        script = self.root / "slurm" / f"{experiment}-{stamp}.sh"
+        text = self.script(experiment, jobs, run, manifest, script)
         if pretend:
             return text
         manifest.write_text("".join(j.id + "\n" for j in jobs))
-        script = self.root / "slurm" / f"{experiment}-{stamp}.sh"
         script.write_text(text)
         sbatch = shutil.which("sbatch")
         if sbatch is None:
@@ -194,3 +204,24 @@ class SlurmScheduler:
         write_json_atomic(self.root / "slurm" / f"{experiment}-{stamp}.json",
                           {"slurm_job_id": slurm_id, "jobs": [j.id for j in jobs]})
         return slurm_id
+
+
+def slurm_queue(timeout: float = 10.0) -> dict[str, str] | None:
+    """SLURM's state of every queued or running array task ("123_4" -> "PENDING", ...);
+    None when squeue is missing, slow or failing."""
+    squeue = shutil.which("squeue")
+    if squeue is None:
+        return None
+    try:
+        out = subprocess.run([squeue, "-h", "-r", "-o", "%i %T"], capture_output=True, text=True,
+                             timeout=timeout)
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    if out.returncode != 0:
+        return None
+    states = {}
+    for line in out.stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2:
+            states[parts[0]] = parts[1]
+    return states

@@ -45,6 +45,13 @@ class _Signals:
             signal.signal(sig, h)
 
 
+def _slurm_id() -> str | None:
+    arr, task = os.environ.get("SLURM_ARRAY_JOB_ID"), os.environ.get("SLURM_ARRAY_TASK_ID")
+    if arr and task:
+        return f"{arr}_{task}"
+    return os.environ.get("SLURM_JOB_ID")
+
+
 def _checkpoint(job: JobDir, sim, series) -> None:
     series.flush()
     save_checkpoint(sim, job.checkpoint_path(sim.step), scenario=job.spec["scenario"],
@@ -71,8 +78,7 @@ def run_job(job: JobDir, progress=None) -> int:
         job.update_state(status="running", attempts=int(state.get("attempts") or 0) + 1,
                          host=socket.gethostname(), pid=os.getpid(), heartbeat=time.time(),
                          total_steps=total, last_error=None,
-                         scheduler_job_id=os.environ.get("SLURM_JOB_ID")
-                         or state.get("scheduler_job_id"))
+                         scheduler_job_id=_slurm_id() or state.get("scheduler_job_id"))
         return _run(job, spec, total, every, progress)
     except Exception as exc:  # noqa: BLE001 - any failure is recorded and reported
         msg = f"{type(exc).__name__}: {exc}".splitlines()[0]

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import re
 import signal
 import subprocess
 import sys
@@ -178,9 +179,7 @@ def test_sbatch_script_matches_golden(tmp_path):
     assert r.returncode == 0, r.stderr
     script = r.stdout.split("\n", 1)[1]        # the first line is the expansion summary
     script = script.replace(str(root), "ROOT").replace(sys.executable, "PYTHON")
-    script = "\n".join(line if "slurm/tiny-" not in line else
-                       line.split("slurm/tiny-")[0] + "slurm/tiny-STAMP.jobs)"
-                       for line in script.splitlines())
+    script = re.sub(r"tiny-\d{8}-\d{6}", "tiny-STAMP", script)
     golden = Path(__file__).parent / "data" / "golden" / "sbatch_tiny.sh"
     if os.environ.get("DEMBATCH_UPDATE_GOLDEN"):
         golden.parent.mkdir(parents=True, exist_ok=True)
