@@ -153,3 +153,15 @@ def test_cancel_stops_a_running_task(tmp_path):
     assert st["status"] == "interrupted" and st["step"] < 2000000
     q = subprocess.run(["squeue", "-h", "-n", "dembatch-stop"], capture_output=True, text=True)
     assert q.stdout.strip() == ""                              # nothing queued again
+
+
+def test_unknown_partition_is_one_line_error_and_nothing_marked(tmp_path):
+    root = tmp_path / "jobs"
+    exp = experiment(tmp_path, "badpart", 2000)
+    toml = exp / "experiment.toml"
+    toml.write_text(toml.read_text() + 'partition = "no_such_partition"\n')
+    r = cli("submit", str(exp), "--scheduler", "slurm", root=root)
+    assert r.returncode == 1
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "sbatch refused" in lines[0], r.stderr
+    assert status(root)[0]["scheduler_job_id"] is None

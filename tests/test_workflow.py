@@ -143,6 +143,8 @@ def test_kill9_then_resume_gives_identical_series(tmp_path):
         assert np.array_equal(got[k][0], ref[k][0]), k
         assert np.array_equal(got[k][1], ref[k][1]), k
     assert len(list((root / "job1").glob("ckpt_*.h5"))) == 2        # the last two are kept
+    again = cli("run", "job1", root=root)                            # done: exits at once
+    assert again.returncode == 0 and "already done" in again.stdout
 
 
 def test_sigterm_checkpoints_and_second_runner_is_refused(tmp_path):
