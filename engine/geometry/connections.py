@@ -26,21 +26,9 @@ import numbers
 import numpy as np
 from numba import njit
 
+from engine.geometry.random_packer import _cell_range  # the same 3-cell stencil
+
 __all__ = ["find_connections"]
-
-
-@njit(cache=True, error_model="numpy")
-def _cell_range(c, n, periodic):
-    """Offsets (-1..1) of the 3-cell stencil around cell c along one axis, no duplicates."""
-    if periodic:
-        if n >= 3:
-            return -1, 1
-        if n == 2:
-            return 0, 1
-        return 0, 0
-    a = -1 if c > 0 else 0
-    b = 1 if c < n - 1 else 0
-    return a, b
 
 
 @njit(cache=True, error_model="numpy")
