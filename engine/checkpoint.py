@@ -76,7 +76,8 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
                         "needs_rebuild": sim._needs_rebuild, "n_removed": sim.n_removed,
                         "removed_mass": sim.removed_mass,
                         "meta": json.dumps(meta or {}), "rng": "none (the engine draws no "
-                        "random numbers during a run)"})
+                        "random numbers during a run)",
+                        "decomposition": getattr(sim, "decomposition_json", None) or ""})
         d = f.create_group("domain")
         d.attrs.update({"lo": sim.domain.lo, "hi": sim.domain.hi,
                         "periodic_x": sim.domain.periodic_x, "two_d": sim.domain.two_d})
@@ -296,6 +297,9 @@ def _load(f, path, scenario):
     sim._started = bool(f.attrs["started"])
     sim._needs_rebuild = bool(f.attrs["needs_rebuild"])
     sim.checkpoint_meta = json.loads(f.attrs.get("meta", "{}"))
+    # the MPI decomposition of the run that wrote it ("" for one process): a resume on the same
+    # number of ranks reuses it, so it continues bit for bit
+    sim.decomposition_json = str(f.attrs.get("decomposition", "")) or None
     return sim
 
 

@@ -13,6 +13,7 @@ Quantities (ESyS field names):
 """
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -62,10 +63,12 @@ def _kinetic(pos, vel, mass, angvel, inertia, lo, hi, check, rotational):
 
 def kinetic_energy(sim, part: str = "total") -> float:
     """Kinetic energy of the particles inside the domain (those ESyS counts)."""
-    p = sim.particles
+    p, n = sim.particles, sim.n_owned
     lo, hi, check = sim.inner_bounds()
-    lin, rot = _kinetic(p.pos, p.vel, p.mass, p.angvel, p.inertia, lo, hi, check,
-                        sim.rotational and part != "linear")
+    lin, rot = _kinetic(p.pos[:n], p.vel[:n], p.mass[:n], p.angvel[:n], p.inertia[:n], lo, hi,
+                        check, sim.rotational and part != "linear")
+    if sim.comm is not None:
+        lin, rot = sim.reduce_sum(np.array([lin, rot]))
     if part == "linear":
         return lin
     if part == "rot":
@@ -83,9 +86,14 @@ PARTICLE_SCALARS = {
 def interaction_count(sim, group) -> float:
     """ESyS "count": bonds in a bond group; interactions (Verlet pairs not excluded) in an
     elastic group; touching pairs in a frictional group."""
+    parallel = sim.comm is not None
     if hasattr(group, "n") and group.category == "bond":
+        if parallel:
+            return float(sim.reduce_sum(int(sim.owned_first(group.s1, group.s2).sum())))
         return float(group.n)
     if hasattr(group, "keys") and getattr(group.prms, "history_width", 1) == 0:
+        if parallel:
+            return float(sim.reduce_sum(int(sim.owned_first(group.pi, group.pj).sum())))
         return float(group.keys.shape[0])
     if hasattr(group, "pi"):
         p = sim.particles
@@ -94,13 +102,21 @@ def interaction_count(sim, group) -> float:
             lx = sim.domain.length_x
             d[:, 0] -= lx * np.floor(d[:, 0] / lx + 0.5)
         rs = p.rad[group.pi] + p.rad[group.pj]
-        return float(((d ** 2).sum(axis=1) < rs * rs).sum())
+        touching = (d ** 2).sum(axis=1) < rs * rs
+        if parallel:
+            return float(sim.reduce_sum(int((touching & sim.owned_first(group.pi,
+                                                                        group.pj)).sum())))
+        return float(touching.sum())
     raise ValueError(f"interaction group {group.name!r} has no field 'count'")
 
 
 def interaction_potential_energy(sim, group) -> float:
     if group.category == "bond":
-        return group.potential_energy()
+        if sim.comm is None:
+            return group.potential_energy()
+        counted = copy.copy(group)
+        counted._keep(sim.owned_first(group.s1, group.s2))
+        return float(sim.reduce_sum(counted.potential_energy()))
     raise ValueError(f"interaction group {group.name!r}: field 'potential_energy' is only "
                      f"available for bonded groups")
 
@@ -148,10 +164,12 @@ def make_quantity(spec: dict):
 
 def discharge(sim, level: float) -> np.ndarray:
     """(number, mass) of particles below y = level, plus those removed from the domain."""
-    p = sim.particles
-    below = p.pos[:, 1] < level
-    return np.array([float(below.sum()) + sim.n_removed,
-                     float(p.mass[below].sum()) + sim.removed_mass])
+    p, n = sim.particles, sim.n_owned
+    below = p.pos[:n, 1] < level
+    local = np.array([float(below.sum()), float(p.mass[:n][below].sum())])
+    if sim.comm is not None:
+        local = sim.reduce_sum(local)
+    return np.array([local[0] + sim.n_removed, local[1] + sim.removed_mass])
 
 
 def quantity_width(sim, spec: dict) -> int:
@@ -172,8 +190,11 @@ class Saver:
         self.sink = sink
 
     def on_step(self, sim) -> None:
-        if self.sink is not None and self.schedule.due(sim.step):
-            self.sink.write(sim.step, self.quantity(sim))
+        # on several ranks every rank evaluates (the sums are collective), the root writes
+        if (self.sink is not None or sim.comm is not None) and self.schedule.due(sim.step):
+            value = self.quantity(sim)
+            if self.sink is not None and sim.is_root:
+                self.sink.write(sim.step, value)
 
     def close(self) -> None:
         if hasattr(self.sink, "close"):

@@ -81,7 +81,9 @@ class PairGroup:
         self.pi, self.pj, self.keys, self.history = pi, pj, keys, new
 
     def admit(self, sim, keys: np.ndarray) -> None:
-        """Pairs released by broken bonds join the group (those in the Verlet list)."""
+        """Pairs released by broken bonds join the group (those in the Verlet list): appended
+        on one process; on several ranks inserted in key order, so that a rank's pair order
+        depends only on the set of pairs (what a resume rebuilds)."""
         nb = sim.neighbours
         sel = np.isin(nb.keys, keys) & ~np.isin(nb.keys, self.keys)
         if not sel.any():
@@ -91,13 +93,24 @@ class PairGroup:
         self.keys = np.concatenate([self.keys, nb.keys[sel]])
         self.history = np.concatenate(
             [self.history, np.zeros((int(sel.sum()), self.history.shape[1]))])
+        if sim.comm is not None:
+            order = np.argsort(self.keys, kind="stable")
+            self.pi, self.pj, self.keys = self.pi[order], self.pj[order], self.keys[order]
+            self.history = np.ascontiguousarray(self.history[order])
 
     def apply(self, sim) -> None:
         self.prms.apply(sim.particles, self.pi, self.pj, self.history, sim.ctx)
 
 
 class Simulation:
-    """A DEM simulation in one process (ESyS LsmMpi's engine side)."""
+    """A DEM simulation in one process (ESyS LsmMpi's engine side).
+
+    ``engine.parallel.make_parallel(sim, comm)`` turns one into a rank of an MPI run; the
+    attributes below that mention ranks are then overridden (``comm``, ``n_owned``,
+    ``reduce_sum``)."""
+
+    #: the MPI communicator of a parallel run; None on one process
+    comm = None
 
     def __init__(self, domain: Domain, grid_spacing: float, verlet_dist: float, dt: float,
                  particle_type: str = "NRotSphere"):
@@ -136,6 +149,26 @@ class Simulation:
         self._started = False
         self._ctx = None
         self._inner_bounds = None
+
+    # ---------------------------------------------------------------- ranks
+    @property
+    def n_owned(self) -> int:
+        """Particles this process owns: slots [0, n_owned) (the rest are other ranks' ghosts)."""
+        return self.particles.n
+
+    @property
+    def is_root(self) -> bool:
+        return True
+
+    def reduce_sum(self, value):
+        """Sum of ``value`` over the ranks (identity on one process)."""
+        return value
+
+    def owned_first(self, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
+        """Mask of the pairs (slots s1, s2) this process counts: the particle with the smaller
+        id is owned here (every pair is counted on exactly one rank)."""
+        ids = self.particles.id
+        return np.where(ids[s1] < ids[s2], s1, s2) < self.n_owned
 
     # ---------------------------------------------------------------- building
     @property
@@ -378,6 +411,7 @@ class Simulation:
             g.wall.force[:] = 0.0
         for g in self.wall_groups:
             g.apply(self)
+        self._walls_done()
         for g in self.body_groups:
             g.apply(p, ctx)
         for g in self.pair_groups:
@@ -386,6 +420,9 @@ class Simulation:
             g.apply(self)
         for g in self.damping_groups:
             g.apply(p, ctx)
+
+    def _walls_done(self) -> None:
+        """After the wall groups' forces (on several ranks: the wall forces are summed)."""
 
     @property
     def started(self) -> bool:

@@ -105,11 +105,12 @@ class BondedWallGroup:
     def on_rebuild(self, sim, old_keys) -> None:
         """Re-find the bonded ids' slots (those that left the domain drop out) and the elastic
         candidates among the other particles."""
-        p, grid_spacing = sim.particles, sim.neighbours.grid_spacing
-        bonded = np.isin(p.id, self.bonded_ids)
-        self.bonded_ids = np.sort(p.id[bonded])
+        p, grid_spacing, n = sim.particles, sim.neighbours.grid_spacing, sim.n_owned
+        bonded = np.isin(p.id[:n], self.bonded_ids)
+        if sim.comm is None:
+            self.bonded_ids = np.sort(p.id[bonded])
         self.slots = np.flatnonzero(bonded).astype(np.int64)
-        self.candidates = wall_candidates(p.pos, self.wall.origin, self.wall.normal,
+        self.candidates = wall_candidates(p.pos[:n], self.wall.origin, self.wall.normal,
                                           grid_spacing, bonded)
 
     def apply(self, sim) -> None:

@@ -98,8 +98,9 @@ class ElasticWallGroup:
     category = "wall"
 
     def on_rebuild(self, sim, old_keys) -> None:
-        self.candidates = wall_candidates(sim.particles.pos, self.wall.origin, self.wall.normal,
-                                          sim.neighbours.grid_spacing, np.zeros(0, np.bool_))
+        self.candidates = wall_candidates(sim.particles.pos[:sim.n_owned], self.wall.origin,
+                                          self.wall.normal, sim.neighbours.grid_spacing,
+                                          np.zeros(0, np.bool_))
 
     def apply(self, sim) -> None:
         p, ctx = sim.particles, sim.ctx

@@ -418,14 +418,15 @@ class ElasticTriMeshGroup:
         return self.tri_p.shape[0], self.edge_p.shape[0], self.corner_p.shape[0]
 
     def on_rebuild(self, sim, old_keys) -> None:
-        p, m = sim.particles, self.mesh
+        p, m, n = sim.particles, self.mesh, sim.n_owned
+        pos, rad = p.pos[:n], p.rad[:n]
         alpha = sim.neighbours.verlet_dist
         self.tri_p, self.tri_t, self.tri_n = triangle_candidates(
-            p.pos, p.rad, m.nodes, m.triangles, m.normals, alpha)
-        self.edge_p, self.edge_e = edge_candidates(p.pos, p.rad, m.nodes, m.edges, alpha)
-        self.corner_p, self.corner_c = corner_candidates(p.pos, p.rad, m.nodes, alpha)
+            pos, rad, m.nodes, m.triangles, m.normals, alpha)
+        self.edge_p, self.edge_e = edge_candidates(pos, rad, m.nodes, m.edges, alpha)
+        self.corner_p, self.corner_c = corner_candidates(pos, rad, m.nodes, alpha)
         self._nodes_at_build = m.nodes.copy()
-        self._n_at_build = p.n
+        self._n_at_build = n
 
     def _first_user_of_mesh(self, sim) -> bool:
         for g in list(sim.pair_groups) + list(sim.bond_groups):
@@ -435,7 +436,7 @@ class ElasticTriMeshGroup:
 
     def apply(self, sim) -> None:
         p, m = sim.particles, self.mesh
-        if (self._nodes_at_build is None or p.n != self._n_at_build
+        if (self._nodes_at_build is None or sim.n_owned != self._n_at_build
                 or m.has_moved_by(0.5 * sim.neighbours.verlet_dist, since=self._nodes_at_build)):
             self.on_rebuild(sim, None)
         if self._first_user_of_mesh(sim):

@@ -1,0 +1,113 @@
+"""MPI helpers: the world communicator when launched under an MPI launcher, deterministic sums,
+and the per-step ghost (halo) exchange kernels.
+
+A serial run never imports mpi4py: ``world()`` returns None unless the environment shows an MPI
+launcher (mpiexec/mpirun of MPICH or Open MPI, or srun) started this process with more than one
+rank, or ``DEMBATCH_MPI=1`` asks for it.
+"""
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+from numba import njit
+
+_SIZE_VARS = ("PMI_SIZE", "OMPI_COMM_WORLD_SIZE", "MPI_LOCALNRANKS", "PMIX_SIZE")
+
+
+def launched_size() -> int:
+    """Number of ranks the launcher started, from its environment (1 when not launched)."""
+    for var in _SIZE_VARS:
+        v = os.environ.get(var)
+        if v and v.isdigit():
+            return int(v)
+    if os.environ.get("SLURM_STEP_ID") is not None and os.environ.get("SLURM_NTASKS"):
+        if os.environ.get("SLURM_PROCID") is not None:
+            return int(os.environ["SLURM_NTASKS"])
+    return 1
+
+
+def world():
+    """MPI.COMM_WORLD when this process is one of several ranks, else None."""
+    if launched_size() <= 1 and os.environ.get("DEMBATCH_MPI") != "1":
+        return None
+    from mpi4py import MPI
+    comm = MPI.COMM_WORLD
+    return comm if comm.Get_size() > 1 else None
+
+
+class CommTimer:
+    """Wall time spent in communication (halo exchange, reductions, migration)."""
+
+    def __init__(self):
+        self.seconds = 0.0
+        self.calls = 0
+
+    def __enter__(self):
+        self._t = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc):
+        self.seconds += time.perf_counter() - self._t
+        self.calls += 1
+
+
+def allsum(comm, value):
+    """Sum over the ranks, added in rank order so that every rank gets the same bits."""
+    scalar = np.ndim(value) == 0
+    integer = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+    arr = np.ascontiguousarray(np.atleast_1d(np.asarray(value, np.float64)))
+    buf = np.empty((comm.Get_size(), arr.shape[0]))
+    comm.Allgather(arr, buf)
+    total = buf[0].copy()
+    for r in range(1, buf.shape[0]):
+        total += buf[r]
+    if scalar:
+        return int(round(total[0])) if integer else float(total[0])
+    return total.reshape(np.shape(value))
+
+
+def any_rank(comm, flag: bool) -> bool:
+    from mpi4py import MPI
+    buf = np.array([1 if flag else 0], np.int32)
+    out = np.empty(1, np.int32)
+    comm.Allreduce(buf, out, op=MPI.MAX)
+    return bool(out[0])
+
+
+def allmax(comm, value: float) -> float:
+    from mpi4py import MPI
+    buf = np.array([value], np.float64)
+    out = np.empty(1, np.float64)
+    comm.Allreduce(buf, out, op=MPI.MAX)
+    return float(out[0])
+
+
+@njit(cache=True, error_model="numpy")
+def pack_ghosts(slots, pos, vel, angvel, quat, rotational, buf):
+    """Rows of the state a neighbour's contacts need: x, v (and w, q for RotSphere)."""
+    for k in range(slots.shape[0]):
+        s = slots[k]
+        for a in range(3):
+            buf[k, a] = pos[s, a]
+            buf[k, 3 + a] = vel[s, a]
+        if rotational:
+            for a in range(3):
+                buf[k, 6 + a] = angvel[s, a]
+            for a in range(4):
+                buf[k, 9 + a] = quat[s, a]
+
+
+@njit(cache=True, error_model="numpy")
+def unpack_ghosts(slots, buf, pos, vel, angvel, quat, rotational):
+    for k in range(slots.shape[0]):
+        s = slots[k]
+        for a in range(3):
+            pos[s, a] = buf[k, a]
+            vel[s, a] = buf[k, 3 + a]
+        if rotational:
+            for a in range(3):
+                angvel[s, a] = buf[k, 6 + a]
+            for a in range(4):
+                quat[s, a] = buf[k, 9 + a]

@@ -1,0 +1,553 @@
+"""One rank of an MPI run: the Simulation of the particles this rank owns plus ghost copies of
+the other ranks' particles within the halo (SPMD, no master process).
+
+Layout on each rank: slots [0, n_owned) are the owned particles in id order, then the ghosts in
+id order. A pair or bond with one owned particle is computed on every rank that owns one of its
+two particles (LAMMPS's ``newton off``): both ranks see the same inputs, so they compute the same
+force and the same history or bond state, and nothing is sent back. Ghost-ghost pairs are not
+computed. Pair, bond and wall-candidate lists are kept in key (particle id) order, so a rank's
+state is a function of the set of pairs, which a checkpoint holds.
+
+Each step: the global "has any particle moved more than verletDist / 2" test; at a rebuild,
+periodic wrap and removal of the owned particles, migration of particles that left the rank's box
+(with the pair histories and bonds they take part in), new ghosts, new lists; forces (the wall
+forces summed over the ranks before anything reads them); integration of the owned particles;
+the halo exchange of x, v (w, q) to the ghosts; savers (their sums are collective, the root
+writes). The halo is max(gridSpacing, 2 maxRadius + verletDist), ESyS's cell, so every pair
+within reach at a rebuild has both particles on the ranks that compute it.
+"""
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from engine.bonds import BondGroup
+from engine.integrate import integrate_rotation, integrate_translation
+from engine.laws.bonded_wall import BondedWallGroup, bonded_wall_response
+from engine.laws.elastic_wall import ElasticWallGroup, elastic_wall_response
+from engine.laws.trimesh_wall import ElasticTriMeshGroup
+from engine.neighbours import ID_LIMIT, max_displacement_sq, pair_keys, wrap_periodic_x
+from engine.parallel.comm import (CommTimer, allmax, allsum, any_rank, pack_ghosts,
+                                  unpack_ghosts)
+from engine.parallel.decomposition import Decomposition
+from engine.particles import Particles
+from engine.simulation import PairGroup, Simulation
+
+#: particle-slot arrays of the wall and mesh groups, with the arrays that run parallel to them
+CANDIDATE_FIELDS = {"candidates": (), "slots": (), "tri_p": ("tri_t", "tri_n"),
+                    "edge_p": ("edge_e",), "corner_p": ("corner_c",)}
+BOND_FIELDS = ("id1", "id2", "d0", "const", "state", "rsum")
+SUPPORTED_GROUPS = (PairGroup, BondGroup, ElasticWallGroup, BondedWallGroup, ElasticTriMeshGroup)
+
+
+def _fields(p: Particles, index) -> dict:
+    return {f: getattr(p, f)[index] for f in p.all_fields()}
+
+
+def _set_fields(p: Particles, parts: list[dict], order=None) -> None:
+    for f in p.all_fields():
+        arr = np.concatenate([d[f] for d in parts]) if len(parts) > 1 else parts[0][f]
+        if order is not None:
+            arr = arr[order]
+        setattr(p, f, np.ascontiguousarray(arr))
+
+
+def _bond_rows(g: BondGroup, mask) -> dict:
+    return {f: getattr(g, f)[mask] for f in BOND_FIELDS}
+
+
+def _bond_keys(id1, id2) -> np.ndarray:
+    a = np.minimum(id1, id2)
+    b = np.maximum(id1, id2)
+    return a * ID_LIMIT + b
+
+
+class ParallelSimulation(Simulation):
+    """A Simulation that is one rank of a domain decomposition; see the module docstring.
+    Made by ``make_parallel``; ``global_simulation()`` collects the whole state on rank 0."""
+
+    # ---------------------------------------------------------------- ranks
+    @property
+    def n_owned(self) -> int:
+        return self._n_owned
+
+    @property
+    def is_root(self) -> bool:
+        return self.rank == 0
+
+    def reduce_sum(self, value):
+        with self.comm_timer:
+            return allsum(self.comm, value)
+
+    def _init_parallel(self, comm, decomposition: Decomposition, halo: float) -> None:
+        self.comm = comm
+        self.rank = comm.Get_rank()
+        self.size = comm.Get_size()
+        self.decomposition = decomposition
+        self.halo = float(halo)
+        self.comm_timer = CommTimer()
+        self._send: dict[int, np.ndarray] = {}
+        self._recv: dict[int, np.ndarray] = {}
+        self._buffers: dict = {}
+        self._broken_first = {g.name: 0 for g in self.bond_groups}
+        self._broken_offset = {g.name: g.n_broken for g in self.bond_groups}
+
+    # ---------------------------------------------------------------- set-up from global state
+    def _localize(self) -> None:
+        """From the whole (global) state present on every rank, keep this rank's part."""
+        p = self.particles
+        ref = p.pos_rebuild if self._started else p.pos
+        owner = self.decomposition.owner(ref)
+        owned = owner == self.rank
+        ghost = ~owned & self.decomposition.near(self.rank, ref, self.halo)
+        global_ids = p.id.copy()
+        owned_ids = global_ids[owned]
+        n_owned = int(owned.sum())
+        self._send = {}
+        for r in range(self.size):
+            if r != self.rank:
+                s = np.flatnonzero(self.decomposition.near(r, ref[owned], self.halo))
+                if s.shape[0]:
+                    self._send[r] = s.astype(np.int64)
+        ghost_owner = owner[ghost]
+        self._recv = {}
+        for r in range(self.size):
+            s = np.flatnonzero(ghost_owner == r)
+            if s.shape[0]:
+                self._recv[r] = (n_owned + s).astype(np.int64)
+        p.keep(np.concatenate([np.flatnonzero(owned), np.flatnonzero(ghost)]))
+        self._n_owned = n_owned
+        for g in self.bond_groups:
+            keep = np.isin(g.id1, owned_ids) | np.isin(g.id2, owned_ids)
+            self._set_bonds(g, [_bond_rows(g, keep)], removed=np.zeros(0, np.int64))
+        for g in self.wall_groups + self.pair_groups:
+            if not isinstance(g, PairGroup):
+                self._filter_candidates(g, global_ids, owned_ids)
+        if self._started:
+            self._build_pairs(p.pos_rebuild)
+            for g in self.pair_groups:
+                if isinstance(g, PairGroup):
+                    g.on_rebuild(self, None)
+        else:
+            self._needs_rebuild = True
+
+    def _filter_candidates(self, g, global_ids, owned_ids) -> None:
+        for f, companions in CANDIDATE_FIELDS.items():
+            if not hasattr(g, f):
+                continue
+            arr = getattr(g, f)
+            ids = global_ids[arr] if arr.shape[0] else np.zeros(0, np.int64)
+            keep = np.isin(ids, owned_ids)
+            setattr(g, f, np.searchsorted(owned_ids, ids[keep]).astype(np.int64))
+            for c in companions:
+                setattr(g, c, np.ascontiguousarray(getattr(g, c)[keep]))
+        if isinstance(g, ElasticTriMeshGroup):
+            g._n_at_build = self._n_owned
+
+    # ---------------------------------------------------------------- lists
+    def _build_pairs(self, pos) -> None:
+        """Local Verlet list: pairs with at least one owned particle, in key order, each
+        oriented from the smaller to the larger particle id."""
+        p, nb, n = self.particles, self.neighbours, self._n_owned
+        nb.build(pos, p.rad, p.id, self.domain)
+        keep = (nb.pair_i < n) | (nb.pair_j < n)
+        order = np.argsort(nb.keys[keep], kind="stable")
+        pi, pj = nb.pair_i[keep][order], nb.pair_j[keep][order]
+        # i is the particle with the smaller id, as on one process (where slots are in id
+        # order): histories are vectors from i to j, the same on every rank
+        swap = p.id[pi] > p.id[pj]
+        nb.pair_i = np.ascontiguousarray(np.where(swap, pj, pi))
+        nb.pair_j = np.ascontiguousarray(np.where(swap, pi, pj))
+        nb.keys = np.ascontiguousarray(nb.keys[keep][order])
+
+    def _set_bonds(self, g: BondGroup, parts: list[dict], removed) -> None:
+        """The bonds of ``parts`` with an owned particle, once each, in key order."""
+        rows = {f: np.concatenate([d[f] for d in parts]) for f in BOND_FIELDS}
+        keys = _bond_keys(rows["id1"], rows["id2"])
+        _, first = np.unique(keys, return_index=True)   # sorted by key, duplicates dropped
+        owned_ids = self.particles.id[:self._n_owned]
+        sel = first[np.isin(rows["id1"][first], owned_ids) | np.isin(rows["id2"][first],
+                                                                       owned_ids)]
+        for f in BOND_FIELDS:
+            setattr(g, f, np.ascontiguousarray(rows[f][sel]))
+        g._map_slots(self)
+        missing = (g.s1 < 0) | (g.s2 < 0)
+        if missing.any():
+            other = np.where(g.s1 < 0, g.id1, g.id2)
+            lost = missing & ~np.isin(other, removed)
+            if lost.any():
+                k = int(np.argmax(lost))
+                raise RuntimeError(
+                    f"{g.name}: bond {int(g.id1[k])}-{int(g.id2[k])} is longer than the halo "
+                    f"{self.halo:g} (max(gridSpacing, 2 maxRadius + verletDist)); a larger "
+                    f"gridSpacing keeps both particles on the ranks that compute it")
+            g._keep(~missing)
+
+    # ---------------------------------------------------------------- rebuild
+    def _rebuild(self) -> None:
+        with self.comm_timer:
+            self._rebuild_parallel()
+
+    def _rebuild_parallel(self) -> None:
+        p, d, comm = self.particles, self.domain, self.comm
+        old_keys = self.neighbours.keys
+        p.keep(np.arange(self._n_owned))                         # drop the ghosts
+        if d.periodic_x:
+            wrap_periodic_x(p.pos, p.pos0, p.circ_shift, d.lo[0], d.length_x)
+        inside = d.kept(p.pos, self.neighbours.grid_spacing)
+        gone = allsum(comm, np.array([float((~inside).sum()), float(p.mass[~inside].sum())]))
+        removed = np.zeros(0, np.int64)
+        if gone[0] > 0:
+            self.n_removed += int(round(gone[0]))
+            self.removed_mass += float(gone[1])
+            removed = np.concatenate(comm.allgather(p.id[~inside]))
+            p.keep(inside)
+        rmax = allmax(comm, float(p.rad.max()) if p.n else 0.0)
+        self.halo = max(self.neighbours.grid_spacing, 2.0 * rmax + self.neighbours.verlet_dist)
+
+        # migration: particles, with the pair histories and bonds they take part in
+        owner = self.decomposition.owner(p.pos)
+        leaving = owner != self.rank
+        lids = p.id[leaving]
+        ldest = owner[leaving]
+        order = np.argsort(lids)
+        lids, ldest = lids[order], ldest[order]
+
+        def dest_of(ids):
+            if not lids.shape[0]:
+                return np.full(ids.shape, -1, np.int64)
+            k = np.minimum(np.searchsorted(lids, ids), lids.shape[0] - 1)
+            return np.where(lids[k] == ids, ldest[k], -1)
+
+        pair_groups = [g for g in self.pair_groups if isinstance(g, PairGroup)]
+        pair_dest = []
+        for g in pair_groups:
+            pair_dest.append((dest_of(g.keys // ID_LIMIT), dest_of(g.keys % ID_LIMIT)))
+        bond_dest = [(dest_of(g.id1), dest_of(g.id2)) for g in self.bond_groups]
+        out = []
+        for r in range(self.size):
+            if r == self.rank:
+                out.append(None)
+                continue
+            msg = {"p": _fields(p, owner == r), "pairs": [], "bonds": []}
+            for g, (da, db) in zip(pair_groups, pair_dest):
+                m = (da == r) | (db == r)
+                msg["pairs"].append((g.keys[m], g.history[m]))
+            for g, (da, db) in zip(self.bond_groups, bond_dest):
+                msg["bonds"].append(_bond_rows(g, (da == r) | (db == r)))
+            out.append(msg)
+        mig = [m for m in comm.alltoall(out) if m is not None]
+        parts = [_fields(p, ~leaving)] + [m["p"] for m in mig]
+        ids = np.concatenate([q["id"] for q in parts])
+        _set_fields(p, parts, np.argsort(ids, kind="stable"))
+        self._n_owned = n = p.n
+        for k, g in enumerate(pair_groups):
+            keys = np.concatenate([g.keys] + [m["pairs"][k][0] for m in mig])
+            hist = np.concatenate([g.history] + [m["pairs"][k][1] for m in mig])
+            _, first = np.unique(keys, return_index=True)
+            g.keys, g.history = keys[first], np.ascontiguousarray(hist[first])
+
+        # ghosts: every owned particle within the halo of another rank's box
+        out = []
+        for r in range(self.size):
+            if r == self.rank:
+                out.append(None)
+                continue
+            s = np.flatnonzero(self.decomposition.near(r, p.pos, self.halo)).astype(np.int64)
+            out.append(_fields(p, s))
+            self._send[r] = s
+        self._send = {r: s for r, s in self._send.items() if s.shape[0]}
+        got = comm.alltoall(out)
+        sources = [r for r in range(self.size) if r != self.rank]
+        ghost_parts = [got[r] for r in sources]
+        gids = np.concatenate([q["id"] for q in ghost_parts]) if ghost_parts else \
+            np.zeros(0, np.int64)
+        gorder = np.argsort(gids, kind="stable")
+        where = np.empty(gorder.shape[0], np.int64)
+        where[gorder] = n + np.arange(gorder.shape[0])
+        self._recv = {}
+        start = 0
+        for r, q in zip(sources, ghost_parts):
+            m = q["id"].shape[0]
+            if m:
+                self._recv[r] = where[start:start + m]
+            start += m
+        if ghost_parts and gids.shape[0]:
+            allp = [_fields(p, slice(None))] + ghost_parts
+            full = np.concatenate([np.arange(n), n + gorder])
+            _set_fields(p, allp, full)
+        self._buffers = {}
+
+        for k, g in enumerate(self.bond_groups):
+            self._set_bonds(g, [_bond_rows(g, slice(None))] + [m["bonds"][k] for m in mig],
+                            removed)
+        self._build_pairs(p.pos)
+        for g in self.bond_groups + self.pair_groups + self.wall_groups:
+            g.on_rebuild(self, old_keys)
+        p.pos_rebuild[:] = p.pos
+        self._needs_rebuild = False
+
+    # ---------------------------------------------------------------- stepping
+    def _exchange_halo(self) -> None:
+        """Send x, v (w, q) of the owned particles other ranks hold as ghosts."""
+        if not self._send and not self._recv:
+            return
+        with self.comm_timer:
+            p, rot = self.particles, self.rotational
+            width = 13 if rot else 6
+            reqs = []
+            recv_bufs = {}
+            for r, slots in self._recv.items():
+                buf = self._buffers.get(("r", r))
+                if buf is None or buf.shape[0] != slots.shape[0]:
+                    buf = self._buffers[("r", r)] = np.empty((slots.shape[0], width))
+                recv_bufs[r] = buf
+                reqs.append(self.comm.Irecv(buf, source=r, tag=7))
+            for r, slots in self._send.items():
+                buf = self._buffers.get(("s", r))
+                if buf is None or buf.shape[0] != slots.shape[0]:
+                    buf = self._buffers[("s", r)] = np.empty((slots.shape[0], width))
+                pack_ghosts(slots, p.pos, p.vel, p.angvel, p.quat, rot, buf)
+                reqs.append(self.comm.Isend(buf, dest=r, tag=7))
+            from mpi4py import MPI
+            MPI.Request.Waitall(reqs)
+            for r, slots in self._recv.items():
+                unpack_ghosts(slots, recv_bufs[r], p.pos, p.vel, p.angvel, p.quat, rot)
+
+    def _walls_done(self) -> None:
+        walls = [g.wall for g in self.wall_groups]
+        if not walls:
+            return
+        unique = list({id(w): w for w in walls}.values())
+        total = self.reduce_sum(np.concatenate([w.force for w in unique]))
+        for k, w in enumerate(unique):
+            w.force[:] = total[3 * k:3 * k + 3]
+
+    def _update_bonds(self) -> None:
+        owned_ids = self.particles.id[:self._n_owned]
+        for g in self.bond_groups:
+            keys = g.update(self)
+            if keys.shape[0]:
+                self._broken_first[g.name] += int(np.isin(keys // ID_LIMIT, owned_ids).sum())
+                for pg in self.pair_groups:
+                    if isinstance(pg, PairGroup) and g in pg.excluders:
+                        pg.admit(self, keys)
+
+    def _any(self, flag: bool) -> bool:
+        with self.comm_timer:
+            return any_rank(self.comm, flag)
+
+    def step_once(self) -> None:
+        if not self._started:
+            self.start()
+        self.step += 1
+        for r in self.pre_step:
+            r.run()
+        p, n = self.particles, self._n_owned
+        half = 0.5 * self.neighbours.verlet_dist
+        moved = n > 0 and max_displacement_sq(p.pos[:n], p.pos_rebuild[:n]) > half * half
+        if self._any(self._needs_rebuild or moved):
+            self._rebuild()
+        self._update_bonds()
+        self.compute_forces()
+        n = self._n_owned   # the rebuild may have changed it
+        if self.rotational:
+            integrate_rotation(p.quat[:n], p.angvel[:n], p.torque[:n], p.inv_inertia[:n],
+                               p.rotates[:n], self.dt, self.domain.two_d)
+        integrate_translation(p.pos[:n], p.vel[:n], p.force[:n], p.inv_mass[:n], p.dynamic[:n],
+                              self.dt, self.domain.two_d)
+        self._exchange_halo()
+        for s in self.savers:
+            s.on_step(self)
+        for r in self.post_step:
+            r.run()
+
+    def apply_force_to_wall(self, group_name: str, force) -> None:
+        """ESyS applyForceToWall with the particles' response summed over the ranks at each
+        iteration (the same iteration as the serial kernels in laws/elastic_wall.py and
+        laws/bonded_wall.py)."""
+        g = self.wall_group(group_name)
+        if self._needs_rebuild:
+            self._rebuild()
+        w = g.wall
+        before = w.origin.copy()
+        target = np.asarray(force, np.float64).reshape(3)
+        fmag = float(np.sqrt(target[0] ** 2 + target[1] ** 2 + target[2] ** 2))
+        p, two_d, k = self.particles, self.ctx.two_d, g.prms.normalK
+        if fmag != 0.0:
+            fh = target / fmag
+            if isinstance(g, BondedWallGroup):
+                kb, _ = bonded_wall_response(p.pos, p.pos0, p.rad, g.slots, w.origin, w.origin0,
+                                             k, two_d)
+                ke, _ = elastic_wall_response(p.pos, p.rad, g.candidates, w.origin, w.normal,
+                                              k, two_d)
+                kk = self.reduce_sum(np.array([kb, ke]))
+                stiff = kk[0] + kk[1]
+                for _ in range(10):
+                    _, fb = bonded_wall_response(p.pos, p.pos0, p.rad, g.slots, w.origin,
+                                                 w.origin0, k, two_d)
+                    _, fe = elastic_wall_response(p.pos, p.rad, g.candidates, w.origin,
+                                                  w.normal, k, two_d)
+                    t = self.reduce_sum(np.concatenate([fb, fe]))
+                    push = ((t[0] + t[3]) * fh[0] + (t[1] + t[4]) * fh[1]
+                            + (t[2] + t[5]) * fh[2])
+                    step = (fmag - push) / stiff if stiff > 0.0 else 1e-5
+                    for a in range(3):
+                        w.origin[a] += step * fh[a]
+                    if abs(step) <= 1e-5:
+                        break
+            elif isinstance(g, ElasticWallGroup):
+                for _ in range(50):
+                    stiff, on_p = elastic_wall_response(p.pos, p.rad, g.candidates, w.origin,
+                                                        w.normal, k, two_d)
+                    t = self.reduce_sum(np.array([stiff, on_p[0], on_p[1], on_p[2]]))
+                    df = fmag - (t[1] * fh[0] + t[2] * fh[1] + t[3] * fh[2])
+                    step = df / t[0] if t[0] > 0.0 else 1e-5
+                    for a in range(3):
+                        w.origin[a] += step * fh[a]
+                    if df / fmag <= 1e-3:
+                        break
+            else:
+                raise ValueError(f"applyForceToWall: {type(g).__name__} cannot be servoed")
+        w.velocity = (w.origin - before) / self.dt
+
+    # ---------------------------------------------------------------- global state
+    def global_simulation(self) -> Simulation | None:
+        """The whole state as one serial Simulation, on rank 0 (None on the others):
+        particles in id order, pair lists and bonds in key order, wall candidates in id order.
+        Collective: every rank must call it."""
+        with self.comm_timer:
+            return self._gather()
+
+    def _gather(self):
+        p, n = self.particles, self._n_owned
+        ids = p.id
+        nb = self.neighbours
+        broken = self.reduce_sum(np.array([float(self._broken_first[g.name])
+                                           for g in self.bond_groups])) \
+            if self.bond_groups else np.zeros(0)
+        groups = []
+        for g in self.pair_groups + self.bond_groups + self.wall_groups:
+            if isinstance(g, PairGroup):
+                groups.append({"keys": g.keys, "history": g.history, "pi": ids[g.pi],
+                               "pj": ids[g.pj]})
+            elif isinstance(g, BondGroup):
+                groups.append(_bond_rows(g, slice(None)))
+            else:
+                d = {}
+                for f, companions in CANDIDATE_FIELDS.items():
+                    if hasattr(g, f):
+                        d[f] = ids[getattr(g, f)]
+                        for c in companions:
+                            d[c] = getattr(g, c)
+                groups.append(d)
+        msg = {"p": _fields(p, slice(0, n)), "pairs": (ids[nb.pair_i], ids[nb.pair_j]),
+               "groups": groups}
+        everything = self.comm.gather(msg, root=0)
+        if self.rank != 0:
+            return None
+        g_sim = copy.copy(self)
+        g_sim.__class__ = Simulation
+        g_sim.comm = None
+        parts = [m["p"] for m in everything]
+        gp = Particles()
+        allids = np.concatenate([q["id"] for q in parts])
+        _set_fields(gp, parts, np.argsort(allids, kind="stable"))
+        g_sim.particles = gp
+        gids = gp.id
+
+        def slots(a):
+            return np.searchsorted(gids, a).astype(np.int64)
+
+        a1 = np.concatenate([m["pairs"][0] for m in everything])
+        a2 = np.concatenate([m["pairs"][1] for m in everything])
+        keys = _bond_keys(a1, a2)
+        _, first = np.unique(keys, return_index=True)
+        g_nb = copy.copy(nb)
+        g_nb.pair_i, g_nb.pair_j = slots(a1[first]), slots(a2[first])
+        g_nb.keys = pair_keys(g_nb.pair_i, g_nb.pair_j, gids)
+        g_sim.neighbours = g_nb
+        old = self.pair_groups + self.bond_groups + self.wall_groups
+        new = {}
+        for k, g in enumerate(old):
+            c = copy.copy(g)
+            rows = [m["groups"][k] for m in everything]
+            if isinstance(g, PairGroup):
+                keys = np.concatenate([r["keys"] for r in rows])
+                _, first = np.unique(keys, return_index=True)
+                c.keys = keys[first]
+                c.history = np.ascontiguousarray(np.concatenate([r["history"] for r in rows])[
+                    first])
+                c.pi = slots(np.concatenate([r["pi"] for r in rows])[first])
+                c.pj = slots(np.concatenate([r["pj"] for r in rows])[first])
+            elif isinstance(g, BondGroup):
+                cat = {f: np.concatenate([r[f] for r in rows]) for f in BOND_FIELDS}
+                _, first = np.unique(_bond_keys(cat["id1"], cat["id2"]), return_index=True)
+                for f in BOND_FIELDS:
+                    setattr(c, f, np.ascontiguousarray(cat[f][first]))
+                c.s1, c.s2 = slots(c.id1), slots(c.id2)
+                c.n_broken = self._broken_offset[g.name] + int(round(
+                    broken[self.bond_groups.index(g)]))
+            else:
+                for f, companions in CANDIDATE_FIELDS.items():
+                    if f not in rows[0]:
+                        continue
+                    pid = np.concatenate([r[f] for r in rows])
+                    if companions:   # mesh lists are in (mesh element, particle) order
+                        order = np.lexsort((pid, np.concatenate([r[companions[0]]
+                                                                 for r in rows])))
+                    else:
+                        order = np.argsort(pid, kind="stable")
+                    setattr(c, f, slots(pid[order]))
+                    for comp in companions:
+                        setattr(c, comp, np.ascontiguousarray(
+                            np.concatenate([r[comp] for r in rows])[order]))
+                if isinstance(g, ElasticTriMeshGroup):
+                    c._n_at_build = gp.n
+                if isinstance(g, BondedWallGroup):
+                    c.bonded_ids = np.sort(gids[np.isin(gids, g.bonded_ids)])
+            new[id(g)] = c
+        for c in new.values():
+            if hasattr(c, "excluders"):
+                c.excluders = [new.get(id(e), e) for e in c.excluders]
+        g_sim.pair_groups = [new[id(g)] for g in self.pair_groups]
+        g_sim.bond_groups = [new[id(g)] for g in self.bond_groups]
+        g_sim.wall_groups = [new[id(g)] for g in self.wall_groups]
+        g_sim.decomposition_json = self.decomposition.to_json()
+        return g_sim
+
+
+def make_parallel(sim: Simulation, comm=None, dims=None) -> Simulation:
+    """Turn ``sim`` — the same whole state on every rank of ``comm`` (built by the same script,
+    or loaded from the same checkpoint) — into this rank's part of a domain decomposition, in
+    place (loaders and runnables keep their reference). ``dims``: ESyS's mpiDimList (0 =
+    choose). With one rank, or no communicator, ``sim`` is returned unchanged."""
+    if comm is None:
+        from engine.parallel.comm import world
+        comm = world()
+    if comm is None or comm.Get_size() == 1:
+        return sim
+    if isinstance(sim, ParallelSimulation):
+        return sim
+    for g in sim.pair_groups + sim.bond_groups + sim.wall_groups:
+        if not isinstance(g, SUPPORTED_GROUPS):
+            raise ValueError(f"interaction group {g.name!r} ({type(g).__name__}) is not "
+                             f"supported on more than one rank")
+    p = sim.particles
+    ref = p.pos_rebuild if sim.started else p.pos
+    rmax = float(p.rad.max()) if p.n else 0.0
+    halo = max(sim.neighbours.grid_spacing, 2.0 * rmax + sim.neighbours.verlet_dist)
+    dec = None
+    saved = getattr(sim, "decomposition_json", None)
+    if saved:
+        dec = Decomposition.from_json(saved)
+        if dec.size != comm.Get_size() or (dims is not None and any(dims) and tuple(
+                int(v) for v in dims) != dec.dims):
+            dec = None
+    if dec is None:
+        dec = Decomposition.build(ref, sim.domain, halo, comm.Get_size(), dims)
+    sim.__class__ = ParallelSimulation
+    sim._init_parallel(comm, dec, halo)
+    sim._localize()
+    return sim

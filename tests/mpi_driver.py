@@ -1,0 +1,100 @@
+"""Run one of the small models of resume_scenarios.py on however many ranks this was launched
+with (``mpiexec -n N python tests/mpi_driver.py ...``, or plainly for one process):
+
+    mpi_driver.py MODEL STEPS OUT.npz [--checkpoint STEP PATH] [--resume PATH] [--dims X,Y,Z]
+
+Writes the whole state at the end (gathered on rank 0, by particle id), the recorded series
+and, with --checkpoint, a checkpoint at STEP. --resume continues from a checkpoint instead of
+building the model.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+from resume_scenarios import SCENARIOS, STATE_FIELDS  # noqa: E402
+
+from engine.checkpoint import load_checkpoint, save_checkpoint  # noqa: E402
+from engine.parallel import make_parallel, world  # noqa: E402
+
+
+class Recorder:
+    def __init__(self):
+        self.rows = []
+
+    def write(self, step, value):
+        self.rows.append(np.concatenate([[step], np.atleast_1d(value)]))
+
+
+def whole(sim):
+    return sim.global_simulation() if sim.comm is not None else sim
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("model")
+    ap.add_argument("steps", type=int)
+    ap.add_argument("out")
+    ap.add_argument("--checkpoint", nargs=2)
+    ap.add_argument("--resume")
+    ap.add_argument("--dims")
+    ap.add_argument("--perturb", type=float, default=0.0,
+                    help="move the first particle by this much in x (chaos reference)")
+    a = ap.parse_args()
+    comm = world()
+    sim = load_checkpoint(a.resume) if a.resume else SCENARIOS[a.model]()
+    if a.perturb:
+        sim.particles.pos[0, 0] += a.perturb
+    recs = {}
+    for s in sim.savers:
+        recs[s.name] = s.sink = Recorder()
+    dims = [int(v) for v in a.dims.split(",")] if a.dims else None
+    sim = make_parallel(sim, comm, dims)
+    ck_step = int(a.checkpoint[0]) if a.checkpoint else -1
+    sim.start()
+    sim_n0 = whole(sim).particles.n if sim.comm is None or sim.rank == 0 else 0
+    if sim.comm is not None and sim.rank != 0:
+        whole(sim)
+    bond_counts = []
+    trace = []
+    while sim.step < a.steps:
+        sim.step_once()
+        if sim.step == ck_step:
+            g = whole(sim)
+            if g is not None:
+                save_checkpoint(g, a.checkpoint[1])
+        if os.environ.get("DRIVER_TRACE"):
+            g = whole(sim)
+            if g is not None:
+                trace.append(g.particles.pos.copy() if g.particles.n == sim_n0 else
+                             np.full((sim_n0, 3), np.nan))
+        if sim.bond_groups:
+            n = sum(sim.reduce_sum(int(sim.owned_first(b.s1, b.s2).sum()))
+                    if sim.comm is not None else b.n for b in sim.bond_groups)
+            bond_counts.append(n)
+    if os.environ.get("DRIVER_DEBUG") and sim.comm is not None:
+        print(f"rank {sim.rank}: owned {sim.n_owned} local {sim.particles.n} dims "
+              f"{sim.decomposition.dims} builds {sim.neighbours.n_builds}", file=sys.stderr)
+    g = whole(sim)
+    if g is None:
+        return
+    out = {f: getattr(g.particles, f) for f in STATE_FIELDS}
+    for name, r in recs.items():
+        out["series_" + name] = np.array(r.rows)
+    out["bonds"] = np.array(bond_counts)
+    out["n_removed"] = g.n_removed
+    out["walls"] = np.array([w.origin for w in g.walls.values()])
+    out["comm_seconds"] = sim.comm_timer.seconds if sim.comm is not None else 0.0
+    if trace:
+        out["trace"] = np.array(trace)
+    out["ranks"] = 1 if comm is None else comm.Get_size()
+    np.savez(a.out, **out)
+
+
+if __name__ == "__main__":
+    main()
