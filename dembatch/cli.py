@@ -121,16 +121,18 @@ def _fail(msg: str, code: int = 1):
     sys.exit(code)
 
 
-def _run_local(root, jobs, max_parallel) -> None:
+def _run_local(root, jobs, max_parallel, ranks=None) -> None:
     from dembatch.schedulers import LocalScheduler
     from jobs.runner import EXIT_DONE
     if not jobs:
         click.echo("nothing to run")
         return
     try:
-        codes = LocalScheduler(root, max_parallel, echo=click.echo).run(jobs)
+        codes = LocalScheduler(root, max_parallel, echo=click.echo, ranks=ranks).run(jobs)
     except KeyboardInterrupt:
         sys.exit(130)
+    except RuntimeError as exc:
+        _fail(str(exc))
     bad = {j: c for j, c in codes.items() if c != EXIT_DONE}
     if bad:
         _fail("not done: " + ", ".join(f"{j} (exit {c})" for j, c in sorted(bad.items())))
@@ -209,8 +211,11 @@ def _select(r, job_ids, all_):
 @click.option("--all", "all_", is_flag=True,
               help="Every job that is pending, interrupted, or whose runner died.")
 @click.option("-j", "--max-parallel", type=click.IntRange(min=1), default=None)
+@click.option("-n", "--ranks", type=click.IntRange(min=1), default=None,
+              help="MPI ranks to continue on (default: the experiment's run.ranks); a "
+                   "checkpoint resumes on any number of ranks.")
 @ROOT_OPTION
-def resume(job_ids, all_, max_parallel, root):
+def resume(job_ids, all_, max_parallel, ranks, root):
     """Continue jobs from their newest valid checkpoint (a running job is never started
     twice). Safe to run from cron."""
     if not job_ids and not all_:
@@ -229,7 +234,7 @@ def resume(job_ids, all_, max_parallel, root):
         else:
             (j.path / "cancel").unlink(missing_ok=True)
             todo.append(j)
-    _run_local(r, todo, max_parallel)
+    _run_local(r, todo, max_parallel, ranks)
 
 
 @main.command()

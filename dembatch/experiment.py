@@ -20,7 +20,8 @@ optional sweep (the cartesian product of lists of values) and run settings. Exam
                               # or replicates = 3 -> packing.seed 0, 1, 2
 
     [run]
-    ranks = 1                 # MPI ranks per job (int >= 1)
+    ranks = 1                 # MPI ranks per job (int >= 1): mpiexec -n N (srun under SLURM)
+    mpi_dims = [0, 0, 0]      # optional: boxes along x, y, z (ESyS mpiDimList; 0 = chosen)
     checkpoint_every = 5000   # steps (int >= 1); default: max(1, time.steps // 10) of each point
     max_parallel = 2          # jobs at once for the local scheduler (default: CPU cores)
     [run.slurm]
@@ -29,6 +30,8 @@ optional sweep (the cartesian product of lists of values) and run settings. Exam
     account = ""              # optional
     signal_seconds = 120      # SIGUSR1 this long before the time limit (< the time limit)
     array_limit = 0           # %N concurrency limit on the array (0 = none)
+    mpi = "pmi2"              # srun --mpi=... for jobs with ranks > 1 ("pmi2" suits the mpich
+                              # wheel; a cluster's own MPI may want "pmix")
 
 That gives 4 points: (cohesion 50, seed 1), (50, 2), (100, 1), (100, 2) — sweep keys in file
 order, the product in ``itertools.product`` order, ``seeds`` / ``replicates`` always last.
@@ -70,8 +73,8 @@ __all__ = ["Experiment", "ExperimentError", "load_experiment", "param_hash", "pa
 FILENAME = "experiment.toml"
 TABLES = ("experiment", "parameters", "sweep", "run")
 EXPERIMENT_KEYS = ("name", "scenario", "description")
-RUN_KEYS = ("ranks", "checkpoint_every", "max_parallel", "slurm")
-SLURM_KEYS = ("time", "partition", "account", "signal_seconds", "array_limit")
+RUN_KEYS = ("ranks", "mpi_dims", "checkpoint_every", "max_parallel", "slurm")
+SLURM_KEYS = ("time", "partition", "account", "signal_seconds", "array_limit", "mpi")
 SEED = "packing.seed"
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 
@@ -364,11 +367,28 @@ class _Loader:
         if every is None:
             defaults = {_default_checkpoint(p) for p in points}
             every = defaults.pop() if len(defaults) == 1 else None
+        ranks = self.integer(table, "run", "ranks", 1, 1)
         run = {
-            "ranks": self.integer(table, "run", "ranks", 1, 1),
+            "ranks": ranks,
             "checkpoint_every": every,
-            "max_parallel": self.integer(table, "run", "max_parallel", os.cpu_count() or 1, 1),
+            # jobs at once: by default as many as there are cores for their ranks
+            "max_parallel": self.integer(table, "run", "max_parallel",
+                                         max(1, (os.cpu_count() or 1) // ranks), 1),
         }
+        if "mpi_dims" in table:
+            dims = table["mpi_dims"]
+            if (not isinstance(dims, list) or len(dims) != 3 or any(
+                    isinstance(v, bool) or not isinstance(v, int) or v < 0 for v in dims)):
+                self.fail("run.mpi_dims", f"must be 3 integers >= 0 (boxes along x, y, z; 0 = "
+                                          f"chosen), got {_describe(dims)}")
+            fixed = [v for v in dims if v]
+            prod = 1
+            for v in fixed:
+                prod *= v
+            if (len(fixed) == 3 and prod != ranks) or ranks % prod:
+                self.fail("run.mpi_dims", f"{dims} does not split {ranks} ranks (the product "
+                                          f"of the boxes must equal run.ranks)")
+            run["mpi_dims"] = list(dims)
         slurm = self.table(table, "run.slurm")
         self.unknown_keys(slurm, "run.slurm", SLURM_KEYS)
         time = slurm.get("time", "01:00:00")
@@ -389,6 +409,7 @@ class _Loader:
             "account": self.string(slurm, "run.slurm", "account", default=""),
             "signal_seconds": signal,
             "array_limit": self.integer(slurm, "run.slurm", "array_limit", 0, 0),
+            "mpi": self.string(slurm, "run.slurm", "mpi", default="pmi2"),
         }
         return run
 

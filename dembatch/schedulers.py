@@ -24,15 +24,36 @@ from jobs.jobdir import JobDir, write_json_atomic
 from jobs.runner import EXIT_INTERRUPTED
 
 
-def runner_command(job_id: str, root: Path) -> list[str]:
-    return [sys.executable, "-m", "dembatch.cli", "run", job_id, "--root", str(root)]
+def mpiexec() -> str:
+    """The MPI launcher for local runs: $DEMBATCH_MPIEXEC, else the mpiexec next to this
+    Python (the mpich wheel's), else the first mpiexec on PATH."""
+    env = os.environ.get("DEMBATCH_MPIEXEC")
+    if env:
+        return env
+    here = Path(sys.executable).parent / "mpiexec"
+    if here.exists():
+        return str(here)
+    found = shutil.which("mpiexec")
+    if found is None:
+        raise RuntimeError("a job with ranks > 1 needs mpiexec: pip install mpich (the "
+                           "project's dependency) or set DEMBATCH_MPIEXEC")
+    return found
+
+
+def runner_command(job_id: str, root: Path, ranks: int = 1) -> list[str]:
+    cmd = [sys.executable, "-m", "dembatch.cli", "run", job_id, "--root", str(root)]
+    if ranks > 1:
+        cmd = [mpiexec(), "-n", str(ranks)] + cmd
+    return cmd
 
 
 class LocalScheduler:
     name = "local"
 
-    def __init__(self, root: Path, max_parallel: int | None = None, echo=print):
+    def __init__(self, root: Path, max_parallel: int | None = None, echo=print,
+                 ranks: int | None = None):
         self.root = Path(root)
+        self.ranks = ranks   # MPI ranks per job; None: each job's run.ranks
         self.max_parallel = max(1, int(max_parallel or os.cpu_count() or 1))
         self.echo = echo
 
@@ -59,7 +80,8 @@ class LocalScheduler:
                 while queue and len(running) < self.max_parallel and not stopping:
                     j = queue.pop(0)
                     log = open(j.path / "runner.out", "a")
-                    running[j.id] = (subprocess.Popen(runner_command(j.id, self.root),
+                    ranks = self.ranks or int(j.spec.get("run", {}).get("ranks", 1))
+                    running[j.id] = (subprocess.Popen(runner_command(j.id, self.root, ranks),
                                                       stdout=log, stderr=subprocess.STDOUT),
                                      j)
                     log.close()
@@ -149,7 +171,8 @@ class SlurmScheduler:
             lines.append(f"#SBATCH --account={slurm['account']}")
         py = shlex.quote(sys.executable)
         root = shlex.quote(str(self.root))
-        launcher = f"srun --ntasks={ranks} " if ranks > 1 else ""
+        mpi = shlex.quote(str(slurm.get("mpi") or "pmi2"))
+        launcher = f"srun --mpi={mpi} --ntasks={ranks} " if ranks > 1 else ""
         lines += [
             "",
             "# one array task = one dembatch job; the manifest maps task index -> job id",

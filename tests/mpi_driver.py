@@ -1,4 +1,5 @@
-"""Run one of the small models of resume_scenarios.py on however many ranks this was launched
+"""Run one of the small models of resume_scenarios.py (or scenario-ucs, scenario-shearcell,
+scenario-hopper: the standard scenarios at test_scenarios.SMALL's size) on however many ranks this was launched
 with (``mpiexec -n N python tests/mpi_driver.py ...``, or plainly for one process):
 
     mpi_driver.py MODEL STEPS OUT.npz [--checkpoint STEP PATH] [--resume PATH] [--dims X,Y,Z]
@@ -18,6 +19,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 from resume_scenarios import SCENARIOS, STATE_FIELDS  # noqa: E402
+from test_scenarios import SMALL  # noqa: E402
 
 from engine.checkpoint import load_checkpoint, save_checkpoint  # noqa: E402
 from engine.parallel import make_parallel, world  # noqa: E402
@@ -47,7 +49,14 @@ def main() -> None:
                     help="move the first particle by this much in x (chaos reference)")
     a = ap.parse_args()
     comm = world()
-    sim = load_checkpoint(a.resume) if a.resume else SCENARIOS[a.model]()
+    if a.resume:
+        sim = load_checkpoint(a.resume)
+    elif a.model.startswith("scenario-"):       # the standard scenarios, small
+        from engine.scenarios import SCENARIOS as STANDARD, resolve
+        name = a.model[len("scenario-"):]
+        sim = STANDARD[name].build(resolve(name, dict(SMALL[name], **{"time.steps": a.steps})))
+    else:
+        sim = SCENARIOS[a.model]()
     if a.perturb:
         sim.particles.pos[0, 0] += a.perturb
     recs = {}
@@ -79,7 +88,8 @@ def main() -> None:
             bond_counts.append(n)
     if os.environ.get("DRIVER_DEBUG") and sim.comm is not None:
         print(f"rank {sim.rank}: owned {sim.n_owned} local {sim.particles.n} dims "
-              f"{sim.decomposition.dims} builds {sim.neighbours.n_builds}", file=sys.stderr)
+              f"{sim.decomposition.dims} builds {sim.neighbours.n_builds} rebalances "
+              f"{sim.n_rebalances}", file=sys.stderr)
     g = whole(sim)
     if g is None:
         return

@@ -34,6 +34,10 @@ def world():
         return None
     from mpi4py import MPI
     comm = MPI.COMM_WORLD
+    if comm.Get_size() == 1 and launched_size() > 1:
+        raise RuntimeError(f"launched as one of {launched_size()} tasks but MPI sees a single "
+                           f"rank: the launcher and mpi4py's MPI do not match (under SLURM use "
+                           f"srun --mpi=pmi2 with the mpich wheel)")
     return comm if comm.Get_size() > 1 else None
 
 

@@ -10,7 +10,8 @@ state is a function of the set of pairs, which a checkpoint holds.
 
 Each step: the global "has any particle moved more than verletDist / 2" test; at a rebuild,
 periodic wrap and removal of the owned particles, migration of particles that left the rank's box
-(with the pair histories and bonds they take part in), new ghosts, new lists; forces (the wall
+(with the pair histories and bonds they take part in), new ghosts, new lists — and every
+REBALANCE_EVERY rebuilds, new cut planes if the particle counts have drifted apart; forces (the wall
 forces summed over the ranks before anything reads them); integration of the owned particles;
 the halo exchange of x, v (w, q) to the ghosts; savers (their sums are collective, the root
 writes). The halo is max(gridSpacing, 2 maxRadius + verletDist), ESyS's cell, so every pair
@@ -38,6 +39,10 @@ from engine.simulation import PairGroup, Simulation
 CANDIDATE_FIELDS = {"candidates": (), "slots": (), "tri_p": ("tri_t", "tri_n"),
                     "edge_p": ("edge_e",), "corner_p": ("corner_c",)}
 BOND_FIELDS = ("id1", "id2", "d0", "const", "state", "rsum")
+#: every this many neighbour rebuilds, the cuts move if a rank holds more than REBALANCE_RATIO
+#: times the mean number of particles (deterministic: it depends on the state only)
+REBALANCE_EVERY = 20
+REBALANCE_RATIO = 1.2
 SUPPORTED_GROUPS = (PairGroup, BondGroup, ElasticWallGroup, BondedWallGroup, ElasticTriMeshGroup)
 
 
@@ -87,6 +92,7 @@ class ParallelSimulation(Simulation):
         self.decomposition = decomposition
         self.halo = float(halo)
         self.comm_timer = CommTimer()
+        self.n_rebalances = 0
         self._send: dict[int, np.ndarray] = {}
         self._recv: dict[int, np.ndarray] = {}
         self._buffers: dict = {}
@@ -205,6 +211,15 @@ class ParallelSimulation(Simulation):
             p.keep(inside)
         rmax = allmax(comm, float(p.rad.max()) if p.n else 0.0)
         self.halo = max(self.neighbours.grid_spacing, 2.0 * rmax + self.neighbours.verlet_dist)
+        builds = self.neighbours.n_builds
+        if builds and builds % REBALANCE_EVERY == 0:
+            counts = comm.allgather(p.n)
+            if max(counts) > REBALANCE_RATIO * max(1.0, sum(counts) / len(counts)):
+                # the particles have flowed: new cuts (same dims) from where they are now
+                every_pos = np.concatenate(comm.allgather(p.pos))
+                self.decomposition = Decomposition.build(every_pos, d, self.halo, self.size,
+                                                         self.decomposition.dims)
+                self.n_rebalances += 1
 
         # migration: particles, with the pair histories and bonds they take part in
         owner = self.decomposition.owner(p.pos)

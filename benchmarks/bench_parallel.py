@@ -1,0 +1,431 @@
+"""Strong scaling of the MPI domain decomposition (engine.parallel) on this machine's cores: the
+same model run on 1 rank (plain ``python``) and on 2 ranks (``mpiexec -n 2``), wall time per step
+and where the time goes.
+
+Models (each built identically on every rank, then ``make_parallel(sim, comm)``):
+
+* ``granular`` -- bench_granular.py's block scaled up: RandomBoxPacker block in
+  (-15,0,-15)..(15,22,15), radii 0.2..0.5 (~107 000 NRotSpheres), NRotFriction (normalK 1000,
+  shearK 100, dynamicMu 0.6, scaling), gravity, LinDamping 0.1, a bonded floor and four elastic
+  side walls, dt 1e-4, gridSpacing 2.5, verletDist 0.1.
+* ``ucs`` -- the ucs scenario (engine/scenarios/ucs.py) with the sample scaled from 10 x 20 x 10
+  to 40 x 80 x 40 (sample.width/height/depth; radii 0.4..2.0 as the tutorial's): ~54 500
+  RotSpheres, ~170 000 BrittleBeam bonds, FrictionPrms with exclusion, two WallLoader walls,
+  Lin/RotDamping, its five series savers (given a sink that drops the values, so that one rank
+  evaluates them as the ranks of a parallel run do).
+
+Packings are cached in --cache-dir (.npz keyed by the packer's arguments and source), so only
+the first run packs. Each worker builds the model, calls start() and runs --warmup steps (JIT,
+first rebuild, first contacts: not timed), then times --repeats blocks of --steps steps; the
+figures are medians over the blocks. Wall time of a block is the slowest rank's (the ranks are
+synchronised by a barrier before each block). Communication seconds are ``sim.comm_timer``
+(max over ranks) -- note that this timer covers the whole parallel rebuild (migration, ghosts
+*and* the local neighbour search) and the global "rebuild needed?" test, which also absorbs
+the wait for the slower rank; the phase breakdown separates those.
+
+    python benchmarks/bench_parallel.py [--models granular,ucs] [--ranks 1,2] [--repeats 3]
+        [--steps-granular 1000] [--steps-ucs 300] [--json results.json]
+
+Worker (what the driver launches): ``[mpiexec -n R] python bench_parallel.py --worker MODEL
+--steps N [--repeats 3] [--warmup 20] [--cprofile OUT]`` prints one ``RESULT {json}`` line on
+rank 0.
+"""
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from collections import defaultdict
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+CACHE_DIR = os.path.join("/tmp", "dembatch_bench_parallel")
+DEFAULT_STEPS = {"granular": 1000, "ucs": 300}
+UCS_OVERRIDES = {"sample.width": 40.0, "sample.height": 80.0, "sample.depth": 40.0}
+
+
+# ------------------------------------------------------------------------------ packing cache
+def cached_pack(cache_dir: str):
+    """random_box_pack with results kept in ``cache_dir`` (key: arguments + packer source)."""
+    import numpy as np
+
+    from engine.geometry import random_packer
+
+    with open(random_packer.__file__, "rb") as f:
+        src = hashlib.sha1(f.read()).hexdigest()[:12]
+
+    def pack(*args, **kwargs):
+        key = hashlib.sha1(repr((args, sorted(kwargs.items()), src)).encode()).hexdigest()[:16]
+        path = os.path.join(cache_dir, f"pack_{key}.npz")
+        if os.path.exists(path):
+            with np.load(path) as z:
+                return z["pos"].copy(), z["rad"].copy()
+        pos, rad = random_packer.random_box_pack(*args, **kwargs)
+        os.makedirs(cache_dir, exist_ok=True)
+        tmp = f"{path}.{os.getpid()}.tmp.npz"
+        np.savez(tmp, pos=pos, rad=rad)
+        os.replace(tmp, path)
+        return pos, rad
+
+    return pack
+
+
+# ------------------------------------------------------------------------------ models
+def build_granular(pack):
+    import numpy as np
+
+    from engine import (
+        Domain,
+        GravityPrms,
+        LinDampingPrms,
+        NRotBondedWallPrms,
+        NRotElasticWallPrms,
+        NRotFrictionPrms,
+        Simulation,
+    )
+
+    pos, rad = pack((-15, 0, -15), (15, 22, 15), 0.2, 0.5, max_insert_fails=1000, seed=0)
+    sim = Simulation(Domain((-35, -35, -35), (35, 35, 35)), 2.5, 0.1, 1e-4)
+    tags = np.where(pos[:, 1] < 1.1 * rad, 12321, 0)
+    sim.add_particles(pos, rad, tags=tags)
+    for name, o, n in (("floor", (0, 0, 0), (0, 1, 0)), ("left", (-15, 0, 0), (1, 0, 0)),
+                       ("right", (15, 0, 0), (-1, 0, 0)), ("back", (0, 0, -15), (0, 0, 1)),
+                       ("front", (0, 0, 15), (0, 0, -1))):
+        sim.add_wall(name, o, n)
+    sim.add_interaction(NRotFrictionPrms("friction", 1000.0, 0.6, 100.0, True))
+    sim.add_interaction(NRotBondedWallPrms("floor_bonds", "floor", 10000.0, 12321))
+    for w in ("left", "right", "back", "front"):
+        sim.add_interaction(NRotElasticWallPrms(w + "_repell", w, 10000.0))
+    sim.add_interaction(GravityPrms("gravity", (0.0, -9.81, 0.0)))
+    sim.add_interaction(LinDampingPrms("viscosity", 0.1, 100))
+    return sim
+
+
+class NullSink:
+    def write(self, step, value):
+        pass
+
+
+def build_ucs(pack):
+    from engine.scenarios import SCENARIOS, resolve, ucs
+
+    params = resolve("ucs", UCS_OVERRIDES)
+    saved = ucs.random_box_pack
+    ucs.random_box_pack = pack
+    try:
+        sim = SCENARIOS["ucs"].build(params)
+    finally:
+        ucs.random_box_pack = saved
+    for s in sim.savers:
+        s.sink = NullSink()
+    return sim
+
+
+MODELS = {"granular": build_granular, "ucs": build_ucs}
+
+
+# ------------------------------------------------------------------------------ phase timers
+class Phases:
+    """Inclusive and exclusive (minus timed callees) seconds of wrapped callables."""
+
+    def __init__(self):
+        self.incl = defaultdict(float)
+        self.excl = defaultdict(float)
+        self.calls = defaultdict(int)
+        self._stack: list[float] = []
+
+    def wrap(self, name, fn):
+        perf = time.perf_counter
+
+        def timed(*a, **k):
+            t0 = perf()
+            self._stack.append(0.0)
+            try:
+                return fn(*a, **k)
+            finally:
+                dt = perf() - t0
+                child = self._stack.pop()
+                self.incl[name] += dt
+                self.excl[name] += dt - child
+                self.calls[name] += 1
+                if self._stack:
+                    self._stack[-1] += dt
+        return timed
+
+    def snapshot(self) -> dict:
+        return {k: (self.incl[k], self.excl[k], self.calls[k]) for k in self.incl}
+
+
+def instrument(sim) -> Phases:
+    """Time the phases of a step through instance attributes (the engine is not modified)."""
+    ph = Phases()
+    for name, attr in (("rebuild", "_rebuild"), ("halo_exchange", "_exchange_halo"),
+                       ("rebuild_test_allreduce", "_any"), ("reduce_sum", "reduce_sum"),
+                       ("update_bonds", "_update_bonds"), ("forces", "compute_forces")):
+        if hasattr(sim, attr):
+            setattr(sim, attr, ph.wrap(name, getattr(sim, attr)))
+    sim.neighbours.build = ph.wrap("neighbour_search", sim.neighbours.build)
+    for g in sim.pair_groups + sim.bond_groups + sim.wall_groups:
+        g.apply = ph.wrap(f"apply:{type(g).__name__}", g.apply)
+    for lst in (sim.body_groups, sim.damping_groups):   # frozen dataclasses: proxies
+        lst[:] = [_Timed(g, ph.wrap(f"apply:{type(g).__name__}", g.apply)) for g in lst]
+    for s in sim.savers:
+        s.on_step = ph.wrap("savers", s.on_step)
+    for r in sim.pre_step:
+        r.run = ph.wrap("pre_step", r.run)
+    return ph
+
+
+class _Timed:
+    """Stands for a (frozen) body or damping group with a timed ``apply``."""
+
+    def __init__(self, group, apply):
+        self._group = group
+        self.apply = apply
+
+    def __getattr__(self, name):
+        return getattr(self._group, name)
+
+
+def phase_delta(a: dict, b: dict) -> dict:
+    return {k: (v[0] - a.get(k, (0, 0, 0))[0], v[1] - a.get(k, (0, 0, 0))[1],
+                v[2] - a.get(k, (0, 0, 0))[2]) for k, v in b.items()}
+
+
+# ------------------------------------------------------------------------------ worker
+def worker(a) -> None:
+    sys.path.insert(0, ROOT)
+    import numpy as np
+
+    from engine.parallel import make_parallel, world
+
+    load_start = os.getloadavg()
+    comm = world()
+    rank = comm.Get_rank() if comm is not None else 0
+    size = comm.Get_size() if comm is not None else 1
+    t0 = time.perf_counter()
+    sim = MODELS[a.worker](cached_pack(a.cache_dir))
+    n_global = sim.particles.n
+    n_bonds_global = sum(g.id1.shape[0] for g in sim.bond_groups)
+    t_build = time.perf_counter() - t0
+    dims = [int(v) for v in a.dims.split(",")] if a.dims else None
+    t0 = time.perf_counter()
+    sim = make_parallel(sim, comm, dims)
+    t_split = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    sim.start()
+    sim.run(a.warmup)
+    t_warm = time.perf_counter() - t0
+    ph = instrument(sim)
+
+    def comm_seconds():
+        return sim.comm_timer.seconds if comm is not None else 0.0
+
+    prof = None
+    if a.cprofile and rank == 0:
+        import cProfile
+        prof = cProfile.Profile()
+    blocks = []
+    for _ in range(a.repeats):
+        if comm is not None:
+            comm.Barrier()
+        c0, p0, b0 = comm_seconds(), ph.snapshot(), sim.neighbours.n_builds
+        if prof:
+            prof.enable()
+        t0, cpu0 = time.perf_counter(), time.process_time()
+        sim.run(a.steps)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+        if prof:
+            prof.disable()
+        blocks.append({"wall": wall, "cpu": cpu, "comm": comm_seconds() - c0,
+                       "phases": phase_delta(p0, ph.snapshot()),
+                       "rebuilds": sim.neighbours.n_builds - b0})
+    local = {"rank": rank, "n_owned": sim.n_owned, "n_local": sim.particles.n,
+             "ghosts": sim.particles.n - sim.n_owned, "pairs": sim.neighbours.n_pairs,
+             "bonds": sum(g.id1.shape[0] for g in sim.bond_groups),
+             "blocks": blocks, "build_s": t_build, "split_s": t_split, "warmup_s": t_warm,
+             "maxrss_mb": _maxrss_mb()}
+    ranks = comm.gather(local, root=0) if comm is not None else [local]
+    n_now = int(sim.reduce_sum(sim.n_owned)) if comm is not None else sim.particles.n
+    if prof:
+        prof.dump_stats(a.cprofile)
+    if rank != 0:
+        return
+    walls = [max(r["blocks"][k]["wall"] for r in ranks) for k in range(a.repeats)]
+    comms = [max(r["blocks"][k]["comm"] for r in ranks) for k in range(a.repeats)]
+    wall = statistics.median(walls)
+    med_k = min(range(a.repeats), key=lambda k: abs(walls[k] - wall))
+    res = {
+        "model": a.worker, "ranks": size, "particles": n_global, "particles_end": n_now,
+        "bonds": n_bonds_global, "steps": a.steps, "repeats": a.repeats, "warmup": a.warmup,
+        "wall_s": wall, "wall_s_blocks": walls, "ms_per_step": 1e3 * wall / a.steps,
+        "psps": n_global * a.steps / wall, "psps_per_rank": n_global * a.steps / wall / size,
+        "comm_s": statistics.median(comms), "comm_s_blocks": comms,
+        "comm_fraction": statistics.median(comms) / wall,
+        "rebuilds_per_block": [ranks[0]["blocks"][k]["rebuilds"] for k in range(a.repeats)],
+        "decomposition": sim.decomposition.describe() if comm is not None else "serial",
+        "per_rank": [{k: r[k] for k in ("rank", "n_owned", "ghosts", "pairs", "bonds",
+                                        "build_s", "split_s", "warmup_s", "maxrss_mb")}
+                     for r in ranks],
+        # ms per step of each phase on each rank, in the median block: [inclusive, exclusive]
+        "phases_ms_per_step": [{k: [1e3 * v[0] / a.steps, 1e3 * v[1] / a.steps, v[2]]
+                                for k, v in sorted(r["blocks"][med_k]["phases"].items())}
+                               for r in ranks],
+        "rank_wall_ms_per_step": [1e3 * r["blocks"][med_k]["wall"] / a.steps for r in ranks],
+        # CPU seconds / wall seconds of each rank per block: < 1 = the rank lost its core to
+        # another process part of the time (a busy-polling MPI wait counts as CPU time)
+        "cpu_over_wall": [[r["blocks"][k]["cpu"] / r["blocks"][k]["wall"]
+                           for k in range(a.repeats)] for r in ranks],
+        "load_avg_start": load_start,
+    }
+    if comm is not None:
+        res["box_lo"] = np.asarray(sim.decomposition.lo).tolist()
+        res["box_hi"] = np.asarray(sim.decomposition.hi).tolist()
+    print("RESULT " + json.dumps(res), flush=True)
+
+
+def _maxrss_mb() -> float:
+    import resource
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+# ------------------------------------------------------------------------------ driver
+def find_mpiexec(given: str | None) -> str:
+    if given:
+        return given
+    # the mpich wheel's launcher next to this interpreter (Debian's Open MPI one may be on PATH)
+    here = os.path.join(os.path.dirname(sys.executable), "mpiexec")
+    return here if os.path.exists(here) else (shutil.which("mpiexec") or "mpiexec")
+
+
+def launch(model: str, ranks: int, steps: int, a) -> dict:
+    cmd = [sys.executable, os.path.abspath(__file__), "--worker", model, "--steps", str(steps),
+           "--repeats", str(a.repeats), "--warmup", str(a.warmup), "--cache-dir", a.cache_dir]
+    if a.dims:
+        cmd += ["--dims", a.dims]
+    if ranks > 1:
+        cmd = [find_mpiexec(a.mpiexec), "-n", str(ranks)] + cmd
+    env = dict(os.environ)
+    env.pop("DEMBATCH_MPI", None)
+    t0 = time.perf_counter()
+    out = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True)
+    total = time.perf_counter() - t0
+    lines = [ln for ln in out.stdout.splitlines() if ln.startswith("RESULT ")]
+    if out.returncode or not lines:
+        raise SystemExit(f"{' '.join(cmd)} failed ({out.returncode}):\n{out.stderr[-3000:]}")
+    res = json.loads(lines[-1][len("RESULT "):])
+    res["process_s"] = total
+    return res
+
+
+def table(results: list[dict]) -> str:
+    one = {r["model"]: r for r in results if r["ranks"] == 1}
+    head = ("| model | particles | ranks | steps | wall s (median) | ms/step | "
+            "particle-steps/s | per rank | speedup (best blocks) | comm s (max rank) | comm % | "
+            "owned per rank | ghosts per rank | CPU/wall (min) |")
+    rows = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in results:
+        base = one.get(r["model"])
+        sp = base["wall_s"] / r["wall_s"] * r["steps"] / base["steps"] if base else float("nan")
+        spb = min(base["wall_s_blocks"]) / min(r["wall_s_blocks"]) * r["steps"] / base["steps"] \
+            if base else float("nan")
+        owned = " / ".join(str(p["n_owned"]) for p in r["per_rank"])
+        ghosts = " / ".join(str(p["ghosts"]) for p in r["per_rank"])
+        rows.append(
+            f"| {r['model']} | {r['particles']} | {r['ranks']} | {r['steps']} | "
+            f"{r['wall_s']:.2f} ({', '.join(f'{w:.2f}' for w in r['wall_s_blocks'])}) | "
+            f"{r['ms_per_step']:.1f} | {r['psps'] / 1e6:.2f} M | "
+            f"{r['psps_per_rank'] / 1e6:.2f} M | {sp:.2f}x ({spb:.2f}x) | {r['comm_s']:.2f} | "
+            f"{100 * r['comm_fraction']:.1f} % | {owned} | {ghosts} | "
+            f"{min(min(v) for v in r['cpu_over_wall']):.2f} |")
+    return "\n".join(rows)
+
+
+def phase_table(r: dict, top: int = 12) -> str:
+    """Exclusive ms per step of each timed phase, per rank (median block)."""
+    names = sorted({k for p in r["phases_ms_per_step"] for k in p},
+                   key=lambda k: -max(p.get(k, [0, 0])[1] for p in r["phases_ms_per_step"]))
+    ranks = range(len(r["phases_ms_per_step"]))
+    lines = [f"{r['model']}, {r['ranks']} rank(s) ({r['decomposition']}), exclusive ms/step:",
+             "| phase | " + " | ".join(f"rank {k}" for k in ranks) + " |",
+             "|---|" + "---|" * len(ranks)]
+    for name in names[:top]:
+        lines.append(f"| {name} | " + " | ".join(
+            f"{r['phases_ms_per_step'][k].get(name, [0, 0])[1]:.2f}" for k in ranks) + " |")
+    rest = [r["rank_wall_ms_per_step"][k] - sum(v[1] for v in r["phases_ms_per_step"][k].values())
+            for k in ranks]
+    lines.append("| other (integration, Python) | " + " | ".join(f"{v:.2f}" for v in rest) + " |")
+    lines.append("| **step total** | " + " | ".join(
+        f"{r['rank_wall_ms_per_step'][k]:.2f}" for k in ranks) + " |")
+    return "\n".join(lines)
+
+
+def driver(a) -> None:
+    sys.path.insert(0, ROOT)
+    models = [m for m in a.models.split(",") if m]
+    ranks = [int(v) for v in a.ranks.split(",")]
+    steps = {"granular": a.steps_granular, "ucs": a.steps_ucs}
+    # pack once here, so the ranks of the workers find the packing in the cache
+    t0 = time.perf_counter()
+    for m in models:
+        MODELS[m](cached_pack(a.cache_dir))
+    print(f"models built (packings cached in {a.cache_dir}): {time.perf_counter() - t0:.1f} s",
+          flush=True)
+    results = []
+    for m in models:
+        for r in ranks:
+            res = launch(m, r, steps[m], a)
+            results.append(res)
+            print(f"{m} on {r} rank(s): {res['wall_s']:.2f} s per {res['steps']} steps "
+                  f"({res['psps'] / 1e6:.2f} M particle-steps/s), process "
+                  f"{res['process_s']:.0f} s", flush=True)
+    one = {r["model"]: r for r in results if r["ranks"] == 1}
+    for r in results:
+        base = one.get(r["model"])
+        r["speedup_vs_1"] = (base["wall_s"] / base["steps"]) / (r["wall_s"] / r["steps"]) \
+            if base else None
+        r["speedup_vs_1_best_blocks"] = (min(base["wall_s_blocks"]) / base["steps"]) / (
+            min(r["wall_s_blocks"]) / r["steps"]) if base else None
+    print()
+    print(table(results))
+    for r in results:
+        print()
+        print(phase_table(r))
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"host_cpus": os.cpu_count(), "load_avg_end": os.getloadavg(),
+                       "results": results}, f, indent=2)
+        print(f"\nJSON written to {a.json}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--models", default="granular,ucs")
+    ap.add_argument("--ranks", default="1,2")
+    ap.add_argument("--steps-granular", type=int, default=DEFAULT_STEPS["granular"])
+    ap.add_argument("--steps-ucs", type=int, default=DEFAULT_STEPS["ucs"])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--warmup", type=int, default=20)
+    ap.add_argument("--dims", help="mpiDimList X,Y,Z (0 = choose); default: chosen")
+    ap.add_argument("--mpiexec", help="launcher (default: the one next to this python)")
+    ap.add_argument("--cache-dir", default=CACHE_DIR)
+    ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--worker", choices=sorted(MODELS), help=argparse.SUPPRESS)
+    ap.add_argument("--steps", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--cprofile", help="worker: cProfile the timed blocks on rank 0 to this file")
+    a = ap.parse_args()
+    if a.worker:
+        a.steps = a.steps or DEFAULT_STEPS[a.worker]
+        worker(a)
+    else:
+        driver(a)
+
+
+if __name__ == "__main__":
+    main()
