@@ -18,13 +18,19 @@ Packings are cached in --cache-dir (.npz keyed by the packer's arguments and sou
 the first run packs. Each worker builds the model, calls start() and runs --warmup steps (JIT,
 first rebuild, first contacts: not timed), then times --repeats blocks of --steps steps; the
 figures are medians over the blocks. Wall time of a block is the slowest rank's (the ranks are
-synchronised by a barrier before each block). Communication seconds are ``sim.comm_timer``
+synchronised by a barrier before each block).
+
+Shared machine: before each block the worker waits (up to --quiet-wait s) until other processes
+use less than --quiet-threshold of the CPUs, and it records each rank's CPU time / wall time per
+block: below ~1 the rank lost its core to someone else for part of the block (a busy-polling MPI
+wait counts as CPU time, so an undisturbed rank reads ~1.0). "clean" figures use only the blocks
+in which every rank read >= 0.95; "best" the fastest block. Communication seconds are ``sim.comm_timer``
 (max over ranks) -- note that this timer covers the whole parallel rebuild (migration, ghosts
 *and* the local neighbour search) and the global "rebuild needed?" test, which also absorbs
 the wait for the slower rank; the phase breakdown separates those.
 
     python benchmarks/bench_parallel.py [--models granular,ucs] [--ranks 1,2] [--repeats 3]
-        [--steps-granular 1000] [--steps-ucs 300] [--json results.json]
+        [--steps-granular 400] [--steps-ucs 150] [--json results.json]
 
 Worker (what the driver launches): ``[mpiexec -n R] python bench_parallel.py --worker MODEL
 --steps N [--repeats 3] [--warmup 20] [--cprofile OUT]`` prints one ``RESULT {json}`` line on
@@ -46,7 +52,9 @@ from collections import defaultdict
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 CACHE_DIR = os.path.join("/tmp", "dembatch_bench_parallel")
-DEFAULT_STEPS = {"granular": 1000, "ucs": 300}
+CLEAN = 0.95
+TARGET = 1.7   # 2 ranks vs 1 on the granular block
+DEFAULT_STEPS = {"granular": 400, "ucs": 150}
 UCS_OVERRIDES = {"sample.width": 40.0, "sample.height": 80.0, "sample.depth": 40.0}
 
 
@@ -233,6 +241,7 @@ def worker(a) -> None:
         prof = cProfile.Profile()
     blocks = []
     for _ in range(a.repeats):
+        busy, waited = wait_for_quiet(comm, a.quiet_wait, a.quiet_threshold)
         if comm is not None:
             comm.Barrier()
         c0, p0, b0 = comm_seconds(), ph.snapshot(), sim.neighbours.n_builds
@@ -245,7 +254,8 @@ def worker(a) -> None:
             prof.disable()
         blocks.append({"wall": wall, "cpu": cpu, "comm": comm_seconds() - c0,
                        "phases": phase_delta(p0, ph.snapshot()),
-                       "rebuilds": sim.neighbours.n_builds - b0})
+                       "rebuilds": sim.neighbours.n_builds - b0,
+                       "busy_before": busy, "waited_s": waited})
     local = {"rank": rank, "n_owned": sim.n_owned, "n_local": sim.particles.n,
              "ghosts": sim.particles.n - sim.n_owned, "pairs": sim.neighbours.n_pairs,
              "bonds": sum(g.id1.shape[0] for g in sim.bond_groups),
@@ -260,7 +270,13 @@ def worker(a) -> None:
     walls = [max(r["blocks"][k]["wall"] for r in ranks) for k in range(a.repeats)]
     comms = [max(r["blocks"][k]["comm"] for r in ranks) for k in range(a.repeats)]
     wall = statistics.median(walls)
-    med_k = min(range(a.repeats), key=lambda k: abs(walls[k] - wall))
+    # blocks during which every rank kept its core (CPU/wall >= CLEAN): the undisturbed figure
+    clean = [k for k in range(a.repeats)
+             if min(r["blocks"][k]["cpu"] / r["blocks"][k]["wall"] for r in ranks) >= CLEAN]
+    # the phase breakdown is that of the median block (of the clean ones if there are any)
+    pool = clean or list(range(a.repeats))
+    mid = statistics.median([walls[k] for k in pool])
+    med_k = min(pool, key=lambda k: abs(walls[k] - mid))
     res = {
         "model": a.worker, "ranks": size, "particles": n_global, "particles_end": n_now,
         "bonds": n_bonds_global, "steps": a.steps, "repeats": a.repeats, "warmup": a.warmup,
@@ -273,7 +289,8 @@ def worker(a) -> None:
         "per_rank": [{k: r[k] for k in ("rank", "n_owned", "ghosts", "pairs", "bonds",
                                         "build_s", "split_s", "warmup_s", "maxrss_mb")}
                      for r in ranks],
-        # ms per step of each phase on each rank, in the median block: [inclusive, exclusive]
+        # ms per step of each phase on each rank in block phases_block: [inclusive, exclusive,
+        # calls]
         "phases_ms_per_step": [{k: [1e3 * v[0] / a.steps, 1e3 * v[1] / a.steps, v[2]]
                                 for k, v in sorted(r["blocks"][med_k]["phases"].items())}
                                for r in ranks],
@@ -282,12 +299,56 @@ def worker(a) -> None:
         # another process part of the time (a busy-polling MPI wait counts as CPU time)
         "cpu_over_wall": [[r["blocks"][k]["cpu"] / r["blocks"][k]["wall"]
                            for k in range(a.repeats)] for r in ranks],
+        "busy_before_blocks": [ranks[0]["blocks"][k]["busy_before"] for k in range(a.repeats)],
+        "waited_s_blocks": [ranks[0]["blocks"][k]["waited_s"] for k in range(a.repeats)],
         "load_avg_start": load_start,
     }
+    res["clean_blocks"] = clean
+    res["phases_block"] = med_k
+    res["wall_s_clean"] = statistics.median([walls[k] for k in clean]) if clean else None
+    # sim.comm_timer also covers the local neighbour search of a parallel rebuild: without it
+    res["comm_s_without_search"] = statistics.median(
+        [max(r["blocks"][k]["comm"] - r["blocks"][k]["phases"].get("neighbour_search",
+                                                                    (0, 0, 0))[0]
+             for r in ranks) for k in range(a.repeats)])
     if comm is not None:
         res["box_lo"] = np.asarray(sim.decomposition.lo).tolist()
         res["box_hi"] = np.asarray(sim.decomposition.hi).tolist()
     print("RESULT " + json.dumps(res), flush=True)
+
+
+def _cpu_ticks() -> tuple[int, int]:
+    """(busy, total) jiffies of all CPUs from /proc/stat."""
+    with open("/proc/stat") as f:
+        v = [int(x) for x in f.readline().split()[1:]]
+    idle = v[3] + (v[4] if len(v) > 4 else 0)
+    return sum(v) - idle, sum(v)
+
+
+def wait_for_quiet(comm, max_wait: float, threshold: float) -> tuple[float, float]:
+    """Before a block: every rank sleeps 0.5 s (no MPI polling meanwhile) and measures how busy
+    the machine's CPUs were (other processes); again until the busiest reading is below
+    ``threshold`` (fraction of all CPUs) or ``max_wait`` seconds have gone. Returns (last
+    reading, seconds waited). Timings on a shared machine: see cpu_over_wall for what happened
+    during the block itself."""
+    t0 = time.perf_counter()
+    while True:
+        if comm is not None:
+            comm.Barrier()
+        b0, n0 = _cpu_ticks()
+        time.sleep(0.5)
+        b1, n1 = _cpu_ticks()
+        busy = (b1 - b0) / max(1, n1 - n0)
+        if comm is not None:
+            busy = comm.allreduce(busy, op=_mpi_max())
+        waited = time.perf_counter() - t0
+        if busy < threshold or waited >= max_wait:
+            return busy, waited
+
+
+def _mpi_max():
+    from mpi4py import MPI
+    return MPI.MAX
 
 
 def _maxrss_mb() -> float:
@@ -306,7 +367,8 @@ def find_mpiexec(given: str | None) -> str:
 
 def launch(model: str, ranks: int, steps: int, a) -> dict:
     cmd = [sys.executable, os.path.abspath(__file__), "--worker", model, "--steps", str(steps),
-           "--repeats", str(a.repeats), "--warmup", str(a.warmup), "--cache-dir", a.cache_dir]
+           "--repeats", str(a.repeats), "--warmup", str(a.warmup), "--cache-dir", a.cache_dir,
+           "--quiet-wait", str(a.quiet_wait), "--quiet-threshold", str(a.quiet_threshold)]
     if a.dims:
         cmd += ["--dims", a.dims]
     if ranks > 1:
@@ -324,26 +386,51 @@ def launch(model: str, ranks: int, steps: int, a) -> dict:
     return res
 
 
-def table(results: list[dict]) -> str:
+def _ratio(base, r, key):
+    """Speedup of run ``r`` over the one-rank ``base`` per step from their ``key`` walls."""
+    if base is None:
+        return None
+    a, b = key(base), key(r)
+    if a is None or b is None:
+        return None
+    return (a / base["steps"]) / (b / r["steps"])
+
+
+def _fmt(v, spec=".2f", suffix=""):
+    return "n/a" if v is None else f"{v:{spec}}{suffix}"
+
+
+def add_speedups(results: list[dict]) -> None:
     one = {r["model"]: r for r in results if r["ranks"] == 1}
-    head = ("| model | particles | ranks | steps | wall s (median) | ms/step | "
-            "particle-steps/s | per rank | speedup (best blocks) | comm s (max rank) | comm % | "
-            "owned per rank | ghosts per rank | CPU/wall (min) |")
-    rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in results:
         base = one.get(r["model"])
-        sp = base["wall_s"] / r["wall_s"] * r["steps"] / base["steps"] if base else float("nan")
-        spb = min(base["wall_s_blocks"]) / min(r["wall_s_blocks"]) * r["steps"] / base["steps"] \
-            if base else float("nan")
+        r["speedup_vs_1"] = _ratio(base, r, lambda x: x["wall_s"])
+        r["speedup_vs_1_best_blocks"] = _ratio(base, r, lambda x: min(x["wall_s_blocks"]))
+        r["speedup_vs_1_clean_blocks"] = _ratio(base, r, lambda x: x["wall_s_clean"])
+
+
+def table(results: list[dict]) -> str:
+    head = ("| model | particles | ranks | steps | wall s: median (blocks) | ms/step | "
+            "particle-steps/s | per rank | speedup: median / best / clean | "
+            "comm s (max rank) | comm % | comm % w/o local search | owned per rank | "
+            "ghosts per rank | CPU/wall per block (min rank) |")
+    rows = [head, "|" + "---|" * (head.count("|") - 1)]
+    for r in results:
         owned = " / ".join(str(p["n_owned"]) for p in r["per_rank"])
         ghosts = " / ".join(str(p["ghosts"]) for p in r["per_rank"])
+        cpu = ", ".join(f"{min(v[k] for v in r['cpu_over_wall']):.2f}"
+                        for k in range(r["repeats"]))
         rows.append(
             f"| {r['model']} | {r['particles']} | {r['ranks']} | {r['steps']} | "
             f"{r['wall_s']:.2f} ({', '.join(f'{w:.2f}' for w in r['wall_s_blocks'])}) | "
             f"{r['ms_per_step']:.1f} | {r['psps'] / 1e6:.2f} M | "
-            f"{r['psps_per_rank'] / 1e6:.2f} M | {sp:.2f}x ({spb:.2f}x) | {r['comm_s']:.2f} | "
-            f"{100 * r['comm_fraction']:.1f} % | {owned} | {ghosts} | "
-            f"{min(min(v) for v in r['cpu_over_wall']):.2f} |")
+            f"{r['psps_per_rank'] / 1e6:.2f} M | "
+            f"{_fmt(r['speedup_vs_1'], '.2f', 'x')} / "
+            f"{_fmt(r['speedup_vs_1_best_blocks'], '.2f', 'x')} / "
+            f"{_fmt(r['speedup_vs_1_clean_blocks'], '.2f', 'x')} | {r['comm_s']:.2f} | "
+            f"{100 * r['comm_fraction']:.1f} % | "
+            f"{100 * r['comm_s_without_search'] / r['wall_s']:.1f} % | {owned} | {ghosts} | "
+            f"{cpu} |")
     return "\n".join(rows)
 
 
@@ -352,7 +439,9 @@ def phase_table(r: dict, top: int = 12) -> str:
     names = sorted({k for p in r["phases_ms_per_step"] for k in p},
                    key=lambda k: -max(p.get(k, [0, 0])[1] for p in r["phases_ms_per_step"]))
     ranks = range(len(r["phases_ms_per_step"]))
-    lines = [f"{r['model']}, {r['ranks']} rank(s) ({r['decomposition']}), exclusive ms/step:",
+    lines = [f"{r['model']}, {r['ranks']} rank(s) ({r['decomposition']}), exclusive ms/step "
+             f"in block {r['phases_block']} (CPU/wall "
+             f"{min(v[r['phases_block']] for v in r['cpu_over_wall']):.2f}):",
              "| phase | " + " | ".join(f"rank {k}" for k in ranks) + " |",
              "|---|" + "---|" * len(ranks)]
     for name in names[:top]:
@@ -385,15 +474,16 @@ def driver(a) -> None:
             print(f"{m} on {r} rank(s): {res['wall_s']:.2f} s per {res['steps']} steps "
                   f"({res['psps'] / 1e6:.2f} M particle-steps/s), process "
                   f"{res['process_s']:.0f} s", flush=True)
-    one = {r["model"]: r for r in results if r["ranks"] == 1}
-    for r in results:
-        base = one.get(r["model"])
-        r["speedup_vs_1"] = (base["wall_s"] / base["steps"]) / (r["wall_s"] / r["steps"]) \
-            if base else None
-        r["speedup_vs_1_best_blocks"] = (min(base["wall_s_blocks"]) / base["steps"]) / (
-            min(r["wall_s_blocks"]) / r["steps"]) if base else None
+    add_speedups(results)
     print()
     print(table(results))
+    for r in results:
+        if r["ranks"] > 1 and r["speedup_vs_1"] is not None:
+            clean = r["speedup_vs_1_clean_blocks"]
+            print(f"\n{r['model']}: {r['ranks']} ranks vs 1: {r['speedup_vs_1']:.2f}x median, "
+                  f"{r['speedup_vs_1_best_blocks']:.2f}x best blocks, "
+                  + (f"{clean:.2f}x clean blocks" if clean else "no clean blocks")
+                  + f" (target >= {TARGET:.1f}x)")
     for r in results:
         print()
         print(phase_table(r))
@@ -418,6 +508,11 @@ def main() -> None:
     ap.add_argument("--json", help="write the results here")
     ap.add_argument("--worker", choices=sorted(MODELS), help=argparse.SUPPRESS)
     ap.add_argument("--steps", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--quiet-wait", type=float, default=30.0,
+                    help="before each timed block wait up to this many seconds for the other "
+                         "processes on the machine to go quiet (0: do not wait)")
+    ap.add_argument("--quiet-threshold", type=float, default=0.1,
+                    help="quiet = less than this fraction of all CPUs busy")
     ap.add_argument("--cprofile", help="worker: cProfile the timed blocks on rank 0 to this file")
     a = ap.parse_args()
     if a.worker:
