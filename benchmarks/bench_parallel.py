@@ -10,7 +10,7 @@ Models (each built identically on every rank, then ``make_parallel(sim, comm)``)
   side walls, dt 1e-4, gridSpacing 2.5, verletDist 0.1.
 * ``ucs`` -- the ucs scenario (engine/scenarios/ucs.py) with the sample scaled from 10 x 20 x 10
   to 40 x 80 x 40 (sample.width/height/depth; radii 0.4..2.0 as the tutorial's): ~54 500
-  RotSpheres, ~170 000 BrittleBeam bonds, FrictionPrms with exclusion, two WallLoader walls,
+  RotSpheres, ~182 000 BrittleBeam bonds, FrictionPrms with exclusion, two WallLoader walls,
   Lin/RotDamping, its five series savers (given a sink that drops the values, so that one rank
   evaluates them as the ranks of a parallel run do).
 
@@ -20,14 +20,18 @@ first rebuild, first contacts: not timed), then times --repeats blocks of --step
 figures are medians over the blocks. Wall time of a block is the slowest rank's (the ranks are
 synchronised by a barrier before each block).
 
+Communication seconds are ``sim.comm_timer`` (max over ranks): that timer covers the whole
+parallel rebuild (migration, ghosts *and* the local neighbour search), the halo exchange and the
+reductions, and these also absorb the wait for the slower rank; the table also gives it without
+the local neighbour search, and the phase breakdown (ms per step of each timed call, exclusive of
+timed callees, per rank) separates the rest.
+
 Shared machine: before each block the worker waits (up to --quiet-wait s) until other processes
-use less than --quiet-threshold of the CPUs, and it records each rank's CPU time / wall time per
-block: below ~1 the rank lost its core to someone else for part of the block (a busy-polling MPI
-wait counts as CPU time, so an undisturbed rank reads ~1.0). "clean" figures use only the blocks
-in which every rank read >= 0.95; "best" the fastest block. Communication seconds are ``sim.comm_timer``
-(max over ranks) -- note that this timer covers the whole parallel rebuild (migration, ghosts
-*and* the local neighbour search) and the global "rebuild needed?" test, which also absorbs
-the wait for the slower rank; the phase breakdown separates those.
+use less than --quiet-threshold of the CPUs, and it records per block each rank's CPU time / wall
+time (below ~1 the rank lost its core to another process for part of the block; a busy-polling
+MPI wait counts as CPU time, so an undisturbed rank reads ~1.0) and the CPUs the other processes
+used meanwhile (/proc/stat). "clean" figures use only the blocks in which every rank read >= 0.95
+and the others used <= 0.15 CPU, "best" the fastest block.
 
     python benchmarks/bench_parallel.py [--models granular,ucs] [--ranks 1,2] [--repeats 3]
         [--steps-granular 400] [--steps-ucs 150] [--json results.json]
@@ -52,7 +56,8 @@ from collections import defaultdict
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 CACHE_DIR = os.path.join("/tmp", "dembatch_bench_parallel")
-CLEAN = 0.95
+CLEAN = 0.95          # a clean block: every rank's CPU/wall >= CLEAN
+CLEAN_OTHERS = 0.15   # and the other processes used at most this many CPUs meanwhile
 TARGET = 1.7   # 2 ranks vs 1 on the granular block
 DEFAULT_STEPS = {"granular": 400, "ucs": 150}
 UCS_OVERRIDES = {"sample.width": 40.0, "sample.height": 80.0, "sample.depth": 40.0}
@@ -247,15 +252,19 @@ def worker(a) -> None:
         c0, p0, b0 = comm_seconds(), ph.snapshot(), sim.neighbours.n_builds
         if prof:
             prof.enable()
+        st0 = _cpu_stat()
         t0, cpu0 = time.perf_counter(), time.process_time()
         sim.run(a.steps)
         wall, cpu = time.perf_counter() - t0, time.process_time() - cpu0
+        st1 = _cpu_stat()
         if prof:
             prof.disable()
         blocks.append({"wall": wall, "cpu": cpu, "comm": comm_seconds() - c0,
                        "phases": phase_delta(p0, ph.snapshot()),
                        "rebuilds": sim.neighbours.n_builds - b0,
-                       "busy_before": busy, "waited_s": waited})
+                       "busy_before": busy, "waited_s": waited,
+                       "machine_busy_cpus": _busy_cpus(st0, st1),
+                       "steal_cpus": _steal_cpus(st0, st1)})
     local = {"rank": rank, "n_owned": sim.n_owned, "n_local": sim.particles.n,
              "ghosts": sim.particles.n - sim.n_owned, "pairs": sim.neighbours.n_pairs,
              "bonds": sum(g.id1.shape[0] for g in sim.bond_groups),
@@ -271,8 +280,12 @@ def worker(a) -> None:
     comms = [max(r["blocks"][k]["comm"] for r in ranks) for k in range(a.repeats)]
     wall = statistics.median(walls)
     # blocks during which every rank kept its core (CPU/wall >= CLEAN): the undisturbed figure
+    others = [ranks[0]["blocks"][k]["machine_busy_cpus"]
+              - sum(r["blocks"][k]["cpu"] / r["blocks"][k]["wall"] for r in ranks)
+              for k in range(a.repeats)]
     clean = [k for k in range(a.repeats)
-             if min(r["blocks"][k]["cpu"] / r["blocks"][k]["wall"] for r in ranks) >= CLEAN]
+             if min(r["blocks"][k]["cpu"] / r["blocks"][k]["wall"] for r in ranks) >= CLEAN
+             and others[k] <= CLEAN_OTHERS]
     # the phase breakdown is that of the median block (of the clean ones if there are any)
     pool = clean or list(range(a.repeats))
     mid = statistics.median([walls[k] for k in pool])
@@ -299,6 +312,10 @@ def worker(a) -> None:
         # another process part of the time (a busy-polling MPI wait counts as CPU time)
         "cpu_over_wall": [[r["blocks"][k]["cpu"] / r["blocks"][k]["wall"]
                            for k in range(a.repeats)] for r in ranks],
+        # CPUs used during each block by the other processes on the machine (all busy CPUs
+        # minus this run's ranks) and taken by the hypervisor (steal), from rank 0's /proc/stat
+        "others_cpus_blocks": others,
+        "steal_cpus_blocks": [ranks[0]["blocks"][k]["steal_cpus"] for k in range(a.repeats)],
         "busy_before_blocks": [ranks[0]["blocks"][k]["busy_before"] for k in range(a.repeats)],
         "waited_s_blocks": [ranks[0]["blocks"][k]["waited_s"] for k in range(a.repeats)],
         "load_avg_start": load_start,
@@ -317,12 +334,31 @@ def worker(a) -> None:
     print("RESULT " + json.dumps(res), flush=True)
 
 
-def _cpu_ticks() -> tuple[int, int]:
-    """(busy, total) jiffies of all CPUs from /proc/stat."""
+def _cpu_stat() -> list[int]:
+    """Jiffies of all CPUs from /proc/stat: user nice system idle iowait irq softirq steal..."""
     with open("/proc/stat") as f:
-        v = [int(x) for x in f.readline().split()[1:]]
+        return [int(x) for x in f.readline().split()[1:]]
+
+
+def _cpu_ticks() -> tuple[int, int]:
+    """(busy, total) jiffies of all CPUs (busy = not idle/iowait, steal included)."""
+    v = _cpu_stat()
     idle = v[3] + (v[4] if len(v) > 4 else 0)
     return sum(v) - idle, sum(v)
+
+
+def _busy_cpus(a: list[int], b: list[int]) -> float:
+    """CPUs busy (user + system + irq, all processes, steal excluded) between two readings."""
+    d = [y - x for x, y in zip(a, b)]
+    total = max(1, sum(d))
+    busy = sum(d) - d[3] - d[4] - (d[7] if len(d) > 7 else 0)
+    return busy / total * (os.cpu_count() or 1)
+
+
+def _steal_cpus(a: list[int], b: list[int]) -> float:
+    """CPUs taken by the hypervisor (steal) between two readings."""
+    d = [y - x for x, y in zip(a, b)]
+    return (d[7] if len(d) > 7 else 0) / max(1, sum(d)) * (os.cpu_count() or 1)
 
 
 def wait_for_quiet(comm, max_wait: float, threshold: float) -> tuple[float, float]:
@@ -413,7 +449,7 @@ def table(results: list[dict]) -> str:
     head = ("| model | particles | ranks | steps | wall s: median (blocks) | ms/step | "
             "particle-steps/s | per rank | speedup: median / best / clean | "
             "comm s (max rank) | comm % | comm % w/o local search | owned per rank | "
-            "ghosts per rank | CPU/wall per block (min rank) |")
+            "ghosts per rank | CPU/wall per block (min rank) | other processes' CPUs per block |")
     rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in results:
         owned = " / ".join(str(p["n_owned"]) for p in r["per_rank"])
@@ -430,7 +466,7 @@ def table(results: list[dict]) -> str:
             f"{_fmt(r['speedup_vs_1_clean_blocks'], '.2f', 'x')} | {r['comm_s']:.2f} | "
             f"{100 * r['comm_fraction']:.1f} % | "
             f"{100 * r['comm_s_without_search'] / r['wall_s']:.1f} % | {owned} | {ghosts} | "
-            f"{cpu} |")
+            f"{cpu} | {', '.join(f'{v:.2f}' for v in r['others_cpus_blocks'])} |")
     return "\n".join(rows)
 
 

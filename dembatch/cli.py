@@ -42,6 +42,10 @@ def esys_cmd(script: str | None, script_args: tuple[str, ...], example: str | No
     Without SCRIPT (or with --example) a bundled example runs: a frictional granular pile
     settling under gravity (granular_pile, the default) or a two-particle collision. Output
     files are written to the current directory, as ESyS does.
+
+    \b
+    On N MPI ranks:  mpiexec -n N dembatch esys SCRIPT
+    (the script's mpiDimList, if not [0,0,0], must split N; rank 0 prints and writes).
     """
     from engine.compat import UnsupportedEsysCall
     from engine.compat.script import run_script
@@ -57,11 +61,11 @@ def esys_cmd(script: str | None, script_args: tuple[str, ...], example: str | No
         run_script(script, list(script_args))
     except UnsupportedEsysCall as exc:
         where = _script_line(exc, script)
-        click.echo(f"error: {where + ': ' if where else ''}{exc}", err=True)
+        _esys_error(f"error: {where + ': ' if where else ''}{exc}")
         sys.exit(1)
     except ValueError as exc:
         where = _script_line(exc, script)
-        click.echo(f"error: {where + ': ' if where else ''}{exc}", err=True)
+        _esys_error(f"error: {where + ': ' if where else ''}{exc}")
         sys.exit(1)
     except TypeError as exc:
         # a call into the ESyS API with missing or unknown arguments
@@ -69,13 +73,20 @@ def esys_cmd(script: str | None, script_args: tuple[str, ...], example: str | No
                          str(exc)):
             raise
         where = _script_line(exc, script)
-        click.echo(f"error: {where + ': ' if where else ''}{exc}", err=True)
+        _esys_error(f"error: {where + ': ' if where else ''}{exc}")
         sys.exit(1)
     except SystemExit:
         raise
     except KeyboardInterrupt:
-        click.echo("interrupted", err=True)
+        _esys_error("interrupted")
         sys.exit(130)
+
+
+def _esys_error(line: str) -> None:
+    """One line on stderr — from rank 0 only when the script runs on several ranks."""
+    from engine.parallel.comm import world_rank
+    if world_rank() == 0:
+        click.echo(line, err=True)
 
 
 # ---------------------------------------------------------------- the workflow

@@ -181,3 +181,56 @@ def test_serial_runs_never_start_mpi():
     r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert launched_size() >= 1
+
+
+# ---------------------------------------------------------------- ESyS scripts on N ranks
+TUTORIAL = Path(__file__).resolve().parents[2] / "shared" / "reference" / "esys-tutorial"
+
+
+def esys(script_dir: Path, script: str, ranks: int, env: dict):
+    cmd = [sys.executable, "-m", "dembatch.cli", "esys", script]
+    if ranks > 1:
+        cmd = [mpiexec(), "-n", str(ranks)] + cmd
+    full = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
+    return subprocess.run(cmd, cwd=script_dir, env=dict(full, **env), capture_output=True,
+                          text=True, timeout=600)
+
+
+@needs_mpi
+@pytest.mark.parametrize("script, helpers, outputs", [
+    ("rot_compress.py", ["WallLoader.py"], ["nbonds.dat", "ekin.dat", "out_Force.dat"]),
+    ("shearcell.py", ["WallLoader.py", "ServoWallLoader.py"], ["ekin.dat", "out_Force.dat",
+                                                               "out_Position.dat"]),
+])
+def test_esys_tutorial_script_on_two_ranks_matches_one(script, helpers, outputs, tmp_path):
+    """rot_compress.py (mpiDimList [1, NW, 1]) and shearcell.py ([2, 1, 1], periodic x, servo)
+    unchanged under mpiexec -n 2: the same files as on one process, printed once."""
+    if not (TUTORIAL / script).exists():
+        pytest.skip(f"{script} not found in {TUTORIAL}")
+    runs = {}
+    for ranks in (1, 2):
+        d = tmp_path / f"r{ranks}"
+        d.mkdir()
+        for f in [script, *helpers]:
+            shutil.copy(TUTORIAL / f, d)
+        r = esys(d, script, ranks, {"NSTEPS": "1500", "NW": "2"})
+        assert r.returncode == 0, r.stdout + r.stderr
+        runs[ranks] = (d, r.stdout)
+    assert runs[1][1] == runs[2][1]                         # rank 0 alone prints
+    for f in outputs:
+        a = np.loadtxt(runs[1][0] / f)
+        b = np.loadtxt(runs[2][0] / f)
+        assert a.shape == b.shape, f
+        assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), f
+
+
+@needs_mpi
+def test_esys_mpidimlist_that_does_not_fit_the_ranks_is_one_line_error(tmp_path):
+    src = TUTORIAL / "bingle_output.py"
+    if not src.exists():
+        pytest.skip(f"{src} not found")
+    shutil.copy(src, tmp_path)                   # mpiDimList=[1,1,1]
+    r = esys(tmp_path, "bingle_output.py", 2, {})
+    assert r.returncode == 1
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "mpiDimList [1, 1, 1]" in lines[0] and "2 ranks" in lines[0]

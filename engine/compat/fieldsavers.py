@@ -10,6 +10,7 @@ components followed by a blank, like ESyS's.
 from __future__ import annotations
 
 import atexit
+import os
 import weakref
 from dataclasses import dataclass
 
@@ -25,7 +26,9 @@ class TextSink:
     def __init__(self, path: str, fmt):
         self.path = path
         self.fmt = fmt
-        self._fh = open(path, "w")
+        from engine.parallel.comm import world_rank
+        # on several ranks only rank 0 writes (engine.savers.Saver); the others open nothing
+        self._fh = open(path if world_rank() == 0 else os.devnull, "w")
         _open_sinks.add(self)
 
     def write(self, step: int, value) -> None:

@@ -161,7 +161,9 @@ class _RestartCheckPointer:
             for s in sim.savers:
                 if hasattr(getattr(s, "sink", None), "_fh"):
                     s.sink._fh.flush()
-            save_checkpoint(sim, f"{self.prms.fileNamePrefix}_t={sim.step}.h5")
+            whole = sim.global_simulation() if sim.comm is not None else sim
+            if whole is not None:
+                save_checkpoint(whole, f"{self.prms.fileNamePrefix}_t={sim.step}.h5")
 
 
 class Runnable:
@@ -284,9 +286,40 @@ class LsmMpi:
             self._sim = Simulation(self._domain, self._grid, self._verlet, self._dt,
                                    self._particle_type)
 
+    def _stepping(self) -> Simulation:
+        """The engine, split over the ranks before the first step when the script was
+        launched with ``mpiexec -n N`` (N ranks, whatever numWorkerProcesses says;
+        mpiDimList, if given, must fit N)."""
+        sim = self._engine()
+        if sim.comm is None:
+            from engine.parallel import make_parallel, world
+            comm = world()
+            if comm is not None:
+                dims = self.mpiDimList if any(self.mpiDimList) else None
+                self._sim = sim = make_parallel(sim, comm, dims)
+        return sim
+
+    def _particles(self):
+        """(particle arrays in id order, inner mask) of the whole simulation, on every rank."""
+        sim = self._engine()
+        p = sim.particles
+        fields = ("id", "pos", "rad", "mass", "tag", "vel", "pos0", "force", "angvel", "quat")
+        if sim.comm is None:
+            return {f: getattr(p, f) for f in fields}, sim.inner_mask()
+        n = sim.n_owned
+        inner = sim.inner_mask()[:n]
+        parts = sim.comm.allgather(({f: getattr(p, f)[:n] for f in fields}, inner))
+        ids = np.concatenate([d["id"] for d, _ in parts])
+        order = np.argsort(ids, kind="stable")
+        whole = {f: np.concatenate([d[f] for d, _ in parts])[order] for f in fields}
+        return whole, np.concatenate([m for _, m in parts])[order]
+
     def _flush(self):
         ps = self._pending
         self._pending = []
+        if self._sim.comm is not None:
+            raise ValueError("particles cannot be created after the run has started on "
+                             "several MPI ranks")
         rot = self._sim.rotational
         self._sim.add_particles(
             pos=np.array([p.getPosn().toTuple() for p in ps]),
@@ -319,34 +352,37 @@ class LsmMpi:
 
     def getNumParticles(self):
         sim = self._engine()
+        if sim.comm is not None:
+            return int(sim.reduce_sum(int(sim.inner_mask()[:sim.n_owned].sum())))
         return int(sim.inner_mask().sum())
 
     def getParticleList(self):
-        """Copies of the particles inside the domain, in id order (ESyS: grid-cell order)."""
+        """Copies of the particles inside the domain, in id order (ESyS: grid-cell order);
+        on several ranks, every rank gets the whole list."""
         sim = self._engine()
-        p = sim.particles
-        sel = np.flatnonzero(sim.inner_mask())
-        sel = sel[np.argsort(p.id[sel], kind="stable")]
+        p, inner = self._particles()
+        sel = np.flatnonzero(inner)
+        sel = sel[np.argsort(p["id"][sel], kind="stable")]
         cls = RotSphere if sim.rotational else NRotSphere
         out = []
         for k in sel:
-            s = cls(int(p.id[k]), Vec3(*p.pos[k]), float(p.rad[k]), float(p.mass[k]),
-                    int(p.tag[k]))
-            s._vel = Vec3(*p.vel[k])
-            s._init = Vec3(*p.pos0[k])
-            s._force = Vec3(*p.force[k])
+            s = cls(int(p["id"][k]), Vec3(*p["pos"][k]), float(p["rad"][k]),
+                    float(p["mass"][k]), int(p["tag"][k]))
+            s._vel = Vec3(*p["vel"][k])
+            s._init = Vec3(*p["pos0"][k])
+            s._force = Vec3(*p["force"][k])
             if sim.rotational:
-                s._angvel = Vec3(*p.angvel[k])
-                s._quat = tuple(float(c) for c in p.quat[k])
+                s._angvel = Vec3(*p["angvel"][k])
+                s._quat = tuple(float(c) for c in p["quat"][k])
             out.append(s)
         return out
 
     def getParticlePosn(self, id):
-        sim = self._engine()
-        k = np.flatnonzero(sim.particles.id == id)
+        p, _ = self._particles()
+        k = np.flatnonzero(p["id"] == id)
         if not k.size:
             raise ValueError(f"getParticlePosn: no particle with id {id}")
-        return Vec3(*sim.particles.pos[k[0]])
+        return Vec3(*p["pos"][k[0]])
 
     def setParticleDensity(self, tag, mask, Density):
         self._engine().set_density(int(tag), int(mask), float(Density))
@@ -464,10 +500,10 @@ class LsmMpi:
         sim.savers.append(prms.make_saver(sim))
 
     def runTimeStep(self):
-        self._engine().step_once()
+        self._stepping().step_once()
 
     def run(self):
-        sim = self._engine()
+        sim = self._stepping()
         while sim.step < self._num_steps:
             sim.step_once()
         for s in sim.savers:

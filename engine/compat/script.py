@@ -1,4 +1,5 @@
-"""Run an ESyS-Particle Python script on the dembatch engine.
+"""Run an ESyS-Particle Python script on the dembatch engine (on N ranks when launched with
+``mpiexec -n N dembatch esys script.py``: every rank runs the script, rank 0 prints and writes).
 
 The ``esys`` package is provided as modules aliased into ``sys.modules`` for the duration of the
 run: ``esys.lsm`` (engine.compat.lsm), ``esys.lsm.util`` (engine.compat.util) and
@@ -78,9 +79,17 @@ def run_script(path: str, argv: list[str] | None = None) -> None:
     old_argv = list(sys.argv)
     sys.path.insert(0, os.path.dirname(path))
     sys.argv = [path, *(argv or [])]
+    from engine.parallel.comm import world_rank
+    quiet = world_rank() != 0       # under mpiexec -n N the script's prints come from rank 0
+    old_stdout = sys.stdout
+    if quiet:
+        sys.stdout = open(os.devnull, "w")
     try:
         runpy.run_path(path, run_name="__main__")
     finally:
+        if quiet:
+            sys.stdout.close()
+            sys.stdout = old_stdout
         sys.path[:] = old_path
         sys.argv = old_argv
         restore_modules(saved)

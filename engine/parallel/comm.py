@@ -41,6 +41,12 @@ def world():
     return comm if comm.Get_size() > 1 else None
 
 
+def world_rank() -> int:
+    """This process's rank in the launcher's world (0 when not launched under MPI)."""
+    comm = world()
+    return 0 if comm is None else comm.Get_rank()
+
+
 class CommTimer:
     """Wall time spent in communication (halo exchange, reductions, migration)."""
 
