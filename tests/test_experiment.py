@@ -95,7 +95,7 @@ def test_valid_experiment_expands_to_points(tmp_path):
     assert exp.run == {"ranks": 2, "checkpoint_every": 5000, "max_parallel": 3,
                        "slurm": {"time": "00:30:00", "time_seconds": 1800,
                                  "partition": "short", "account": "geo",
-                                 "signal_seconds": 60, "array_limit": 4}}
+                                 "signal_seconds": 60, "array_limit": 4, "mpi": "pmi2"}}
     assert exp.run_settings(0)["checkpoint_every"] == 5000
     hashes = exp.hashes()
     assert len(set(hashes)) == 12 and all(re.fullmatch(r"[0-9a-f]{16}", h) for h in hashes)
@@ -141,7 +141,8 @@ def test_minimal_file_defaults(tmp_path):
     assert exp.run == {"ranks": 1, "checkpoint_every": max(1, steps // 10),
                        "max_parallel": os.cpu_count() or 1,
                        "slurm": {"time": "01:00:00", "time_seconds": 3600, "partition": "",
-                                 "account": "", "signal_seconds": 120, "array_limit": 0}}
+                                 "account": "", "signal_seconds": 120, "array_limit": 0,
+                                 "mpi": "pmi2"}}
 
 
 def test_replicates_and_checkpoint_default_per_point(tmp_path):
