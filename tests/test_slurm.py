@@ -47,17 +47,19 @@ scenario = "hopper"
 "friction.dynamic_mu" = {mus}
 [run]
 checkpoint_every = 20000
+ranks = {ranks}
 [run.slurm]
 time = "00:01:00"
 signal_seconds = 30
 """
 
 
-def experiment(tmp_path, name, steps, mus=(0.6,), width=6.0, outlet=8.0) -> Path:
+def experiment(tmp_path, name, steps, mus=(0.6,), width=6.0, outlet=8.0, ranks=1) -> Path:
     d = tmp_path / name
     d.mkdir()
     (d / "experiment.toml").write_text(TOML.format(name=name, steps=steps, width=width,
-                                                  outlet=outlet, mus=json.dumps(list(mus))))
+                                                  outlet=outlet, mus=json.dumps(list(mus)),
+                                                  ranks=ranks))
     return d
 
 
@@ -130,6 +132,33 @@ def test_time_limit_checkpoint_and_continue_until_done(tmp_path):
     assert state["attempts"] >= 3, state                       # at least three allocations
     log = (root / "job1" / "log.txt").read_text()
     assert log.count("interrupted by SIGUSR1") >= 2
+    got = series(root / "job1" / "series.h5")
+    for k in ref:
+        assert np.array_equal(ref[k][0], got[k][0]) and np.array_equal(ref[k][1], got[k][1]), k
+
+
+def test_two_rank_job_under_srun_continues_across_allocations_bit_identical(tmp_path):
+    """ranks = 2: the array task runs `srun --mpi=pmi2 --ntasks=2`; SLURM's SIGUSR1 reaches
+    both ranks through srun, they checkpoint together, and the new allocation continues (on 2
+    ranks) until done, bit-identical to the same 2-rank job run straight through locally."""
+    steps = 400000
+    shape = {"width": 8.0, "outlet": 2.0, "ranks": 2}
+    root_ref = tmp_path / "ref2"
+    (tmp_path / "ref_exp2").mkdir()
+    exp = experiment(tmp_path / "ref_exp2", "long2", steps, (0.6,), **shape)
+    r = cli("submit", str(exp), root=root_ref)
+    assert r.returncode == 0, r.stdout + r.stderr
+    ref = series(root_ref / "job1" / "series.h5")
+    root = tmp_path / "jobs"
+    exp = experiment(tmp_path, "long2", steps, **shape)
+    r = cli("submit", str(exp), "--scheduler", "slurm", root=root)
+    assert r.returncode == 0, r.stderr
+    st = wait_done(root, 1, 900)[0]
+    assert st["status"] == "done", st
+    state = json.loads((root / "job1" / "state.json").read_text())
+    assert state["attempts"] >= 2 and state["ranks"] == 2, state
+    log = (root / "job1" / "log.txt").read_text()
+    assert "running on 2 ranks" in log and log.count("interrupted by SIGUSR1") >= 1
     got = series(root / "job1" / "series.h5")
     for k in ref:
         assert np.array_equal(ref[k][0], got[k][0]) and np.array_equal(ref[k][1], got[k][1]), k
