@@ -339,6 +339,14 @@ class ParallelSimulation(Simulation):
         for k, w in enumerate(unique):
             w.force[:] = total[3 * k:3 * k + 3]
 
+    def compute_forces(self) -> None:
+        super().compute_forces()
+        for m in self.meshes.values():     # totals on the meshes (nothing in a step reads them)
+            if getattr(m, "triangle_force", None) is not None:
+                total = self.reduce_sum(np.concatenate([m.force, m.triangle_force.ravel()]))
+                m.force[:] = total[:3]
+                m.triangle_force[:] = total[3:].reshape(m.triangle_force.shape)
+
     def _update_bonds(self) -> None:
         owned_ids = self.particles.id[:self._n_owned]
         for g in self.bond_groups:
