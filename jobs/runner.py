@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import os
 import signal
-import sys
 import socket
+import sys
 import time
 import traceback
 

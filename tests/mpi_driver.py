@@ -1,6 +1,7 @@
 """Run one of the small models of resume_scenarios.py (or scenario-ucs, scenario-shearcell,
-scenario-hopper: the standard scenarios at test_scenarios.SMALL's size) on however many ranks this was launched
-with (``mpiexec -n N python tests/mpi_driver.py ...``, or plainly for one process):
+scenario-hopper: the standard scenarios at test_scenarios.SMALL's size) on however many ranks
+this was launched with (``mpiexec -n N python tests/mpi_driver.py ...``, or plainly for one
+process):
 
     mpi_driver.py MODEL STEPS OUT.npz [--checkpoint STEP PATH] [--resume PATH] [--dims X,Y,Z]
 
@@ -52,7 +53,8 @@ def main() -> None:
     if a.resume:
         sim = load_checkpoint(a.resume)
     elif a.model.startswith("scenario-"):       # the standard scenarios, small
-        from engine.scenarios import SCENARIOS as STANDARD, resolve
+        from engine.scenarios import SCENARIOS as STANDARD
+        from engine.scenarios import resolve
         name = a.model[len("scenario-"):]
         sim = STANDARD[name].build(resolve(name, dict(SMALL[name], **{"time.steps": a.steps})))
     else:

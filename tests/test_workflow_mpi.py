@@ -13,11 +13,10 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pytest
-
-from jobs.runner import EXIT_INTERRUPTED
 from test_parallel import mpiexec, needs_mpi
 from test_workflow import TINY, cli, series, state
+
+from jobs.runner import EXIT_INTERRUPTED
 
 pytestmark = needs_mpi
 
@@ -130,7 +129,7 @@ def test_kill9_of_a_rank_then_resume_on_one_rank(tmp_path):
     got = series(root / "job1")
     steps_saved = got["kinetic_energy"][0]
     assert np.array_equal(steps_saved, np.arange(0, steps + 1, 10))    # no gap, no repeat
-    assert (root / "job1" / "log.txt").read_text().count(f"resuming from") == 1
+    assert (root / "job1" / "log.txt").read_text().count("resuming from") == 1
     assert ck > 0
 
 

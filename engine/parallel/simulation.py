@@ -29,8 +29,7 @@ from engine.laws.bonded_wall import BondedWallGroup, bonded_wall_response
 from engine.laws.elastic_wall import ElasticWallGroup, elastic_wall_response
 from engine.laws.trimesh_wall import ElasticTriMeshGroup
 from engine.neighbours import ID_LIMIT, max_displacement_sq, pair_keys, wrap_periodic_x
-from engine.parallel.comm import (CommTimer, allmax, allsum, any_rank, pack_ghosts,
-                                  unpack_ghosts)
+from engine.parallel.comm import CommTimer, allmax, allsum, any_rank, pack_ghosts, unpack_ghosts
 from engine.parallel.decomposition import Decomposition
 from engine.particles import Particles
 from engine.simulation import PairGroup, Simulation
