@@ -519,7 +519,7 @@ def driver(a) -> None:
             print(f"\n{r['model']}: {r['ranks']} ranks vs 1: {r['speedup_vs_1']:.2f}x median, "
                   f"{r['speedup_vs_1_best_blocks']:.2f}x best blocks, "
                   + (f"{clean:.2f}x clean blocks" if clean else "no clean blocks")
-                  + f" (target >= {TARGET:.1f}x)")
+                  + (f" (target >= {TARGET:.1f}x)" if r["model"] == "granular" else ""))
     for r in results:
         print()
         print(phase_table(r))

@@ -13,7 +13,7 @@ Quantities (ESyS field names):
 """
 from __future__ import annotations
 
-import copy
+import types
 from dataclasses import dataclass
 
 import numpy as np
@@ -114,9 +114,10 @@ def interaction_potential_energy(sim, group) -> float:
     if group.category == "bond":
         if sim.comm is None:
             return group.potential_energy()
-        counted = copy.copy(group)
-        counted._keep(sim.owned_first(group.s1, group.s2))
-        return float(sim.reduce_sum(counted.potential_energy()))
+        mine = sim.owned_first(group.s1, group.s2)
+        counted = types.SimpleNamespace(n=int(mine.sum()), const=group.const[mine],
+                                        state=group.state[mine])
+        return float(sim.reduce_sum(group.prms.potential_energy(counted)))
     raise ValueError(f"interaction group {group.name!r}: field 'potential_energy' is only "
                      f"available for bonded groups")
 

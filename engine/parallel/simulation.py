@@ -191,8 +191,7 @@ class ParallelSimulation(Simulation):
 
     # ---------------------------------------------------------------- rebuild
     def _rebuild(self) -> None:
-        with self.comm_timer:
-            self._rebuild_parallel()
+        self._rebuild_parallel()
 
     def _rebuild_parallel(self) -> None:
         p, d, comm = self.particles, self.domain, self.comm
@@ -201,21 +200,25 @@ class ParallelSimulation(Simulation):
         if d.periodic_x:
             wrap_periodic_x(p.pos, p.pos0, p.circ_shift, d.lo[0], d.length_x)
         inside = d.kept(p.pos, self.neighbours.grid_spacing)
-        gone = allsum(comm, np.array([float((~inside).sum()), float(p.mass[~inside].sum())]))
+        gone = self.reduce_sum(np.array([float((~inside).sum()), float(p.mass[~inside].sum())]))
         removed = np.zeros(0, np.int64)
         if gone[0] > 0:
             self.n_removed += int(round(gone[0]))
             self.removed_mass += float(gone[1])
-            removed = np.concatenate(comm.allgather(p.id[~inside]))
+            with self.comm_timer:
+                removed = np.concatenate(comm.allgather(p.id[~inside]))
             p.keep(inside)
-        rmax = allmax(comm, float(p.rad.max()) if p.n else 0.0)
+        with self.comm_timer:
+            rmax = allmax(comm, float(p.rad.max()) if p.n else 0.0)
         self.halo = max(self.neighbours.grid_spacing, 2.0 * rmax + self.neighbours.verlet_dist)
         builds = self.neighbours.n_builds
         if builds and builds % REBALANCE_EVERY == 0:
-            counts = comm.allgather(p.n)
+            with self.comm_timer:
+                counts = comm.allgather(p.n)
             if max(counts) > REBALANCE_RATIO * max(1.0, sum(counts) / len(counts)):
                 # the particles have flowed: new cuts (same dims) from where they are now
-                every_pos = np.concatenate(comm.allgather(p.pos))
+                with self.comm_timer:
+                    every_pos = np.concatenate(comm.allgather(p.pos))
                 self.decomposition = Decomposition.build(every_pos, d, self.halo, self.size,
                                                          self.decomposition.dims)
                 self.n_rebalances += 1
@@ -251,12 +254,15 @@ class ParallelSimulation(Simulation):
             for g, (da, db) in zip(self.bond_groups, bond_dest):
                 msg["bonds"].append(_bond_rows(g, (da == r) | (db == r)))
             out.append(msg)
-        mig = [m for m in comm.alltoall(out) if m is not None]
+        with self.comm_timer:
+            mig = [m for m in comm.alltoall(out) if m is not None]
         parts = [_fields(p, ~leaving)] + [m["p"] for m in mig]
         ids = np.concatenate([q["id"] for q in parts])
         _set_fields(p, parts, np.argsort(ids, kind="stable"))
         self._n_owned = n = p.n
         for k, g in enumerate(pair_groups):
+            if not any(m["pairs"][k][0].shape[0] for m in mig):
+                continue                                   # nothing new: keys stay unique
             keys = np.concatenate([g.keys] + [m["pairs"][k][0] for m in mig])
             hist = np.concatenate([g.history] + [m["pairs"][k][1] for m in mig])
             _, first = np.unique(keys, return_index=True)
@@ -272,7 +278,8 @@ class ParallelSimulation(Simulation):
             out.append(_fields(p, s))
             self._send[r] = s
         self._send = {r: s for r, s in self._send.items() if s.shape[0]}
-        got = comm.alltoall(out)
+        with self.comm_timer:
+            got = comm.alltoall(out)
         sources = [r for r in range(self.size) if r != self.rank]
         ghost_parts = [got[r] for r in sources]
         gids = np.concatenate([q["id"] for q in ghost_parts]) if ghost_parts else \
@@ -439,8 +446,7 @@ class ParallelSimulation(Simulation):
         """The whole state as one serial Simulation, on rank 0 (None on the others):
         particles in id order, pair lists and bonds in key order, wall candidates in id order.
         Collective: every rank must call it."""
-        with self.comm_timer:
-            return self._gather()
+        return self._gather()
 
     def _gather(self):
         p, n = self.particles, self._n_owned
@@ -466,7 +472,8 @@ class ParallelSimulation(Simulation):
                 groups.append(d)
         msg = {"p": _fields(p, slice(0, n)), "pairs": (ids[nb.pair_i], ids[nb.pair_j]),
                "groups": groups}
-        everything = self.comm.gather(msg, root=0)
+        with self.comm_timer:
+            everything = self.comm.gather(msg, root=0)
         if self.rank != 0:
             return None
         g_sim = copy.copy(self)
