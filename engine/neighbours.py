@@ -1,4 +1,5 @@
-"""Neighbour search: a cell grid of ``gridSpacing`` and a Verlet pair list with skin ``verletDist``.
+"""Neighbour search: a cell grid (cells of the longest reach, 2 maxRadius + verletDist) and a
+Verlet pair list with skin ``verletDist``.
 
 A pair (i, j), i < j, enters the list when |x_i - x_j| <= r_i + r_j + verletDist at a rebuild. The
 list is rebuilt only when some particle has moved more than verletDist / 2 since the last rebuild
@@ -29,15 +30,14 @@ def _bin_particles(pos, lo, inv_cell, nc):
     cell_of = np.empty(n, np.int64)
     start = np.zeros(ncell + 1, np.int64)
     for p in range(n):
-        c = np.empty(3, np.int64)
-        for k in range(3):
+        cid = 0
+        for k in range(2, -1, -1):
             v = int(np.floor((pos[p, k] - lo[k]) * inv_cell[k]))
             if v < 0:
                 v = 0
             elif v >= nc[k]:
                 v = nc[k] - 1
-            c[k] = v
-        cid = (c[2] * nc[1] + c[1]) * nc[0] + c[0]
+            cid = cid * nc[k] + v
         cell_of[p] = cid
         start[cid + 1] += 1
     for c in range(ncell):
@@ -76,12 +76,22 @@ def build_pairs(pos, rad, lo, inv_cell, nc, periodic_x, lx, skin, out_i, out_j):
     n = pos.shape[0]
     cap = out_i.shape[0]
     cell_of, start, order = _bin_particles(pos, lo, inv_cell, nc)
+    # positions and radii in cell order: the inner loop then reads each cell contiguously
+    cpos = np.empty((n, 3))
+    crad = np.empty(n)
+    for s in range(n):
+        q = order[s]
+        cpos[s, 0] = pos[q, 0]
+        cpos[s, 1] = pos[q, 1]
+        cpos[s, 2] = pos[q, 2]
+        crad[s] = rad[q]
     offx = _neighbour_offsets(nc[0], periodic_x)
     offy = _neighbour_offsets(nc[1], False)
     offz = _neighbour_offsets(nc[2], False)
     count = 0
     for i in range(n):
         cid = cell_of[i]
+        xi, yi, zi, ri = pos[i, 0], pos[i, 1], pos[i, 2], rad[i]
         cx = cid % nc[0]
         cy = (cid // nc[0]) % nc[1]
         cz = cid // (nc[0] * nc[1])
@@ -104,10 +114,10 @@ def build_pairs(pos, rad, lo, inv_cell, nc, periodic_x, lx, skin, out_i, out_j):
                         j = order[s]
                         if j <= i:
                             continue
-                        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
-                        dy = pos[i, 1] - pos[j, 1]
-                        dz = pos[i, 2] - pos[j, 2]
-                        cut = rad[i] + rad[j] + skin
+                        dx = min_image(xi - cpos[s, 0], periodic_x, lx)
+                        dy = yi - cpos[s, 1]
+                        dz = zi - cpos[s, 2]
+                        cut = ri + crad[s] + skin
                         if dx * dx + dy * dy + dz * dz <= cut * cut:
                             if count < cap:
                                 out_i[count] = i
@@ -199,7 +209,10 @@ class NeighbourList:
     def build(self, pos, rad, ids, domain) -> None:
         """Rebuild the pair list for the current positions."""
         rmax = float(rad.max()) if rad.shape[0] else 0.0
-        cell = max(self.grid_spacing, 2.0 * rmax + self.verlet_dist)
+        # search cells as small as the longest reach, 2 maxRadius + verletDist (ESyS's
+        # gridSpacing, often much larger, would make every cell hold dozens of particles), but
+        # never more cells than about 8 per particle in a sparse packing
+        cell = 2.0 * rmax + self.verlet_dist
         # the grid covers the particles' bounding box (the periodic x direction: the whole domain)
         lo = pos.min(axis=0) if pos.shape[0] else np.zeros(3)
         hi = pos.max(axis=0) if pos.shape[0] else np.zeros(3)
@@ -207,6 +220,9 @@ class NeighbourList:
             lo[0], hi[0] = domain.lo[0], domain.hi[0]
         ext = hi - lo
         nc = np.maximum(1, np.floor(ext / cell)).astype(np.int64)
+        while int(np.prod(nc)) > 8 * pos.shape[0] + 1000:
+            cell *= 1.25
+            nc = np.maximum(1, np.floor(ext / cell)).astype(np.int64)
         inv_cell = np.where(ext > 0, nc / np.where(ext > 0, ext, 1.0), 0.0)
         lx = domain.length_x
         if domain.periodic_x and lx < 2.0 * (2.0 * rmax + self.verlet_dist):
