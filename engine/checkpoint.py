@@ -299,7 +299,7 @@ def _load(f, path, scenario):
     sim.checkpoint_meta = json.loads(f.attrs.get("meta", "{}"))
     # the MPI decomposition of the run that wrote it ("" for one process): a resume on the same
     # number of ranks reuses it, so it continues bit for bit
-    sim.decomposition_json = str(f.attrs.get("decomposition", "")) or None
+    sim.saved_decomposition_json = str(f.attrs.get("decomposition", "")) or None
     return sim
 
 

@@ -98,6 +98,10 @@ class ParallelSimulation(Simulation):
         self._broken_first = {g.name: 0 for g in self.bond_groups}
         self._broken_offset = {g.name: g.n_broken for g in self.bond_groups}
 
+    def add_particles(self, *args, **kwargs) -> None:
+        raise ValueError("particles cannot be added once the simulation is split over MPI "
+                         "ranks: add them before make_parallel")
+
     # ---------------------------------------------------------------- set-up from global state
     def _localize(self) -> None:
         """From the whole (global) state present on every rank, keep this rank's part."""
@@ -568,7 +572,7 @@ def make_parallel(sim: Simulation, comm=None, dims=None) -> Simulation:
     rmax = float(p.rad.max()) if p.n else 0.0
     halo = max(sim.neighbours.grid_spacing, 2.0 * rmax + sim.neighbours.verlet_dist)
     dec = None
-    saved = getattr(sim, "decomposition_json", None)
+    saved = getattr(sim, "saved_decomposition_json", None)
     if saved:
         dec = Decomposition.from_json(saved)
         if dec.size != comm.Get_size() or (dims is not None and any(dims) and tuple(
