@@ -323,11 +323,6 @@ def worker(a) -> None:
     res["clean_blocks"] = clean
     res["phases_block"] = med_k
     res["wall_s_clean"] = statistics.median([walls[k] for k in clean]) if clean else None
-    # sim.comm_timer also covers the local neighbour search of a parallel rebuild: without it
-    res["comm_s_without_search"] = statistics.median(
-        [max(r["blocks"][k]["comm"] - r["blocks"][k]["phases"].get("neighbour_search",
-                                                                    (0, 0, 0))[0]
-             for r in ranks) for k in range(a.repeats)])
     if comm is not None:
         res["box_lo"] = np.asarray(sim.decomposition.lo).tolist()
         res["box_hi"] = np.asarray(sim.decomposition.hi).tolist()
@@ -448,7 +443,7 @@ def add_speedups(results: list[dict]) -> None:
 def table(results: list[dict]) -> str:
     head = ("| model | particles | ranks | steps | wall s: median (blocks) | ms/step | "
             "particle-steps/s | per rank | speedup: median / best / clean | "
-            "comm s (max rank) | comm % | comm % w/o local search | owned per rank | "
+            "comm s (max rank) | comm % | owned per rank | "
             "ghosts per rank | CPU/wall per block (min rank) | other processes' CPUs per block |")
     rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in results:
@@ -465,7 +460,7 @@ def table(results: list[dict]) -> str:
             f"{_fmt(r['speedup_vs_1_best_blocks'], '.2f', 'x')} / "
             f"{_fmt(r['speedup_vs_1_clean_blocks'], '.2f', 'x')} | {r['comm_s']:.2f} | "
             f"{100 * r['comm_fraction']:.1f} % | "
-            f"{100 * r['comm_s_without_search'] / r['wall_s']:.1f} % | {owned} | {ghosts} | "
+            f"{owned} | {ghosts} | "
             f"{cpu} | {', '.join(f'{v:.2f}' for v in r['others_cpus_blocks'])} |")
     return "\n".join(rows)
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
-SWEEPS = {"ucs_sweep": ["E", "UCS", "bonds_broken_at_peak"],
+SWEEPS = {"ucs_sweep": ["youngs_modulus", "ucs", "bonds_broken_at_peak"],
           "shear_sweep": ["mu_mean", "mu_sd", "dilation"],
           "hopper_sweep": ["discharge_rate", "t50", "t90"]}
 
@@ -59,9 +59,11 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", choices=sorted(SWEEPS))
     ap.add_argument("--out", default="/tmp/validate_parallel")
+    ap.add_argument("--keep", action="store_true", help="reuse finished jobs in --out")
     a = ap.parse_args()
     out = Path(a.out)
-    shutil.rmtree(out, ignore_errors=True)
+    if not a.keep:
+        shutil.rmtree(out, ignore_errors=True)
     report = {}
     for name in [a.only] if a.only else SWEEPS:
         rows = {}
@@ -79,10 +81,9 @@ def main() -> None:
         print("|---" * (1 + 2 * len(keys)) + "|")
         for r1, r2 in zip(rows[1][0], rows[2][0]):
             vals = {k: (r1[k], r2[k]) for k in keys}
-            report[name]["jobs"].append({"varied": {k: r1[k] for k in r1 if k.startswith(
-                ("bond.", "packing.", "servo.", "outlet."))}, **vals})
-            print(f"| {r1['job']} | " + " | ".join(f"{vals[k][0]} | {vals[k][1]}" for k in keys)
-                  + " |")
+            report[name]["jobs"].append({"job": r1["job_id"], **vals})
+            print(f"| {r1['job_id']} | " + " | ".join(
+                f"{float(vals[k][0]):.6g} | {float(vals[k][1]):.6g}" for k in keys) + " |")
     (out / "results.json").write_text(json.dumps(report, indent=1))
     print(f"\nwritten {out / 'results.json'}")
 
