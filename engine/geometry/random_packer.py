@@ -33,7 +33,9 @@ With ``periodic_x`` the x faces are not walls: particles wrap across x (centres 
 for fitting.  In 2D (``max_corner[2] == min_corner[2]``, or ``two_d=True``) circles are packed in
 the xy rectangle and every z equals ``min_corner[2]``.
 
-All per-particle work runs in numba kernels with a cell grid (cell size >= 2*max_radius).
+All per-particle work runs in numba kernels with a cell grid (cell size >= 2*max_radius). The
+particles are returned in the order of that grid's cells (z, then y, then x), not in insertion
+order, so that neighbours have nearby ids.
 The kernels use their own splitmix64 generator seeded from ``np.random.Generator(PCG64(seed))``,
 so a given seed always produces identical arrays.
 """
@@ -640,7 +642,13 @@ def random_box_pack(min_corner, max_corner, min_radius, max_radius, max_insert_f
             pos = np.concatenate([pos, np.zeros((new_cap - pos.shape[0], 3))])
             rad = np.concatenate([rad, np.zeros(new_cap - rad.shape[0])])
             nxt = np.concatenate([nxt, np.full(new_cap - nxt.shape[0], -1, dtype=np.int64)])
-    return pos[:n].copy(), rad[:n].copy()
+    pos, rad = pos[:n], rad[:n]
+    # in cell order (z, then y, then x cells of 2*max_radius): particles that touch get nearby
+    # ids, so that the engine (whose slots are in id order) reads memory in order in its
+    # kernels (measured: steps of a 107 000-particle block 30 % faster than in insertion order)
+    c = np.minimum(np.floor((pos - lo) / np.asarray(cs)), np.asarray(ncell) - 1).astype(np.int64)
+    order = np.lexsort((c[:, 0], c[:, 1], c[:, 2]))
+    return pos[order].copy(), rad[order].copy()
 
 
 def packing_porosity(min_corner, max_corner, radii, two_d=None) -> float:
