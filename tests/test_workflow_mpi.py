@@ -143,15 +143,18 @@ def test_bad_mpi_dims_is_one_line_error(tmp_path):
 
 
 def test_too_many_ranks_for_the_domain_fails_before_any_step(tmp_path):
-    """The tiny UCS domain is 3 x 4 x 3 cells of the halo width: 4 boxes along x are too many."""
-    exp = experiment(tmp_path, 100, 4, "many")
-    toml = exp / "experiment.toml"
-    toml.write_text(toml.read_text().replace("ranks = 4\n", "ranks = 4\nmpi_dims = [4, 1, 1]\n"))
+    """The shear cell is 2D: one cell in z, so 2 boxes along z cannot be."""
+    from test_scenarios import SMALL
+    params = "\n".join(f'"{k}" = {json.dumps(v)}' for k, v in SMALL["shearcell"].items())
+    exp = tmp_path / "flat"
+    exp.mkdir()
+    (exp / "experiment.toml").write_text(
+        f'[experiment]\nname = "flat"\nscenario = "shearcell"\n[parameters]\n{params}\n'
+        f'"time.steps" = 100\n[run]\nranks = 2\nmpi_dims = [1, 1, 2]\n')
     root = tmp_path / "jobs"
     r = cli("submit", str(exp), root=root)
     assert r.returncode == 1, r.stdout + r.stderr
     st = state(root / "job1")
-    assert st["status"] == "failed" and "cannot split a domain of 3 x 4 x 3 cells" in \
-        st["last_error"]
-    assert "\n" not in st["last_error"]
+    assert st["status"] == "failed" and "cannot split a domain of" in st["last_error"]
+    assert "x 1 cells" in st["last_error"] and "\n" not in st["last_error"]
     assert not list((root / "job1").glob("ckpt_*.h5"))

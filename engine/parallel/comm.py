@@ -86,12 +86,13 @@ def any_rank(comm, flag: bool) -> bool:
     return bool(out[0])
 
 
-def allmax(comm, value: float) -> float:
+def allmax(comm, value):
+    """Largest value over the ranks (elementwise for an array)."""
     from mpi4py import MPI
-    buf = np.array([value], np.float64)
-    out = np.empty(1, np.float64)
+    buf = np.ascontiguousarray(np.atleast_1d(np.asarray(value, np.float64)))
+    out = np.empty_like(buf)
     comm.Allreduce(buf, out, op=MPI.MAX)
-    return float(out[0])
+    return float(out[0]) if np.ndim(value) == 0 else out
 
 
 @njit(cache=True, error_model="numpy")

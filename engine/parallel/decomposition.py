@@ -1,8 +1,9 @@
 """Spatial domain decomposition: which rank owns which part of space.
 
 The domain is cut into ``dims = (dx, dy, dz)`` boxes, one per rank (dx * dy * dz = ranks), by
-planes on the neighbour grid (multiples of the cell width from the grid-aligned domain's lower
-corner, the cell being max(gridSpacing, 2 maxRadius + verletDist), which is also the halo width).
+planes on a grid of cells as wide as the halo (multiples of the cell width from the
+grid-aligned domain's lower corner; the halo is the longest reach: max(2 maxRadius + verletDist,
+longest bond)).
 Cuts are nested, as in a k-d tree: the x cuts split the particles into dx slabs of about equal
 counts, each slab's y cuts split its particles into dy equal parts, and so on — so each rank holds
 about the same number of particles even in a non-uniform packing. The outermost boxes extend to
@@ -32,7 +33,8 @@ def _cells(domain, cell: float) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(lo, float), n
 
 
-def choose_dims(ranks: int, ncells: np.ndarray, extent: np.ndarray, wanted=None) -> tuple:
+def choose_dims(ranks: int, ncells: np.ndarray, extent: np.ndarray, wanted=None,
+                cell: float = 0.0) -> tuple:
     """dims for ``ranks``: ``wanted`` (ESyS mpiDimList, 0 = free) completed, else the
     factorisation with the least cut area that fits the cells."""
     wanted = [0, 0, 0] if wanted is None else [int(v) for v in wanted]
@@ -59,8 +61,8 @@ def choose_dims(ranks: int, ncells: np.ndarray, extent: np.ndarray, wanted=None)
     if best is None:
         raise DecompositionError(
             f"{ranks} ranks cannot split a domain of {ncells[0]} x {ncells[1]} x {ncells[2]} "
-            f"cells (cell = max(gridSpacing, 2 maxRadius + verletDist)); every rank needs at "
-            f"least one cell along each cut axis: use fewer ranks or a smaller gridSpacing"
+            f"cells of the halo width {cell:g} (max(2 maxRadius + verletDist, longest bond)); "
+            f"every rank needs at least one cell along each cut axis: use fewer ranks"
             + (f" (mpiDimList {wanted})" if any(wanted) else ""))
     return best[1]
 
@@ -105,7 +107,7 @@ class Decomposition:
     def build(cls, pos: np.ndarray, domain, cell: float, ranks: int, wanted=None):
         origin, ncells = _cells(domain, cell)
         extent = ncells * cell
-        dims = choose_dims(ranks, ncells, extent, wanted)
+        dims = choose_dims(ranks, ncells, extent, wanted, cell)
         lo = np.full((ranks, 3), -np.inf)
         hi = np.full((ranks, 3), np.inf)
         if domain.periodic_x:

@@ -14,8 +14,9 @@ periodic wrap and removal of the owned particles, migration of particles that le
 REBALANCE_EVERY rebuilds, new cut planes if the particle counts have drifted apart; forces (the wall
 forces summed over the ranks before anything reads them); integration of the owned particles;
 the halo exchange of x, v (w, q) to the ghosts; savers (their sums are collective, the root
-writes). The halo is max(gridSpacing, 2 maxRadius + verletDist), ESyS's cell, so every pair
-within reach at a rebuild has both particles on the ranks that compute it.
+writes). The halo is the longest reach at the rebuild: max(2 maxRadius + verletDist, longest
+bond), so every pair within reach and every bond has both particles on the ranks that compute
+it until the next rebuild.
 """
 from __future__ import annotations
 
@@ -65,6 +66,26 @@ def _bond_keys(id1, id2) -> np.ndarray:
     a = np.minimum(id1, id2)
     b = np.maximum(id1, id2)
     return a * ID_LIMIT + b
+
+
+def halo_width(rmax: float, verlet_dist: float, longest_bond: float) -> float:
+    """How far from its box a rank needs the other ranks' particles: the longest pair reach
+    (r_i + r_j + verletDist <= 2 maxRadius + verletDist) or the longest bond."""
+    return max(2.0 * rmax + verlet_dist, longest_bond)
+
+
+def _longest_bond(sim, pos=None) -> float:
+    """Longest bond of ``sim``'s bond groups at positions ``pos`` (default: now)."""
+    pos = sim.particles.pos if pos is None else pos
+    out = 0.0
+    for g in sim.bond_groups:
+        if g.n:
+            d = pos[g.s2] - pos[g.s1]
+            if sim.domain.periodic_x:
+                lx = sim.domain.length_x
+                d[:, 0] -= lx * np.floor(d[:, 0] / lx + 0.5)
+            out = max(out, float(np.sqrt((d * d).sum(axis=1)).max()))
+    return out
 
 
 class ParallelSimulation(Simulation):
@@ -188,9 +209,8 @@ class ParallelSimulation(Simulation):
             if lost.any():
                 k = int(np.argmax(lost))
                 raise RuntimeError(
-                    f"{g.name}: bond {int(g.id1[k])}-{int(g.id2[k])} is longer than the halo "
-                    f"{self.halo:g} (max(gridSpacing, 2 maxRadius + verletDist)); a larger "
-                    f"gridSpacing keeps both particles on the ranks that compute it")
+                    f"internal: {g.name}: bond {int(g.id1[k])}-{int(g.id2[k])} has a particle "
+                    f"outside the halo {self.halo:g}")
             g._keep(~missing)
 
     # ---------------------------------------------------------------- rebuild
@@ -200,6 +220,7 @@ class ParallelSimulation(Simulation):
     def _rebuild_parallel(self) -> None:
         p, d, comm = self.particles, self.domain, self.comm
         old_keys = self.neighbours.keys
+        longest_bond = _longest_bond(self)                        # ghosts still in place
         p.keep(np.arange(self._n_owned))                         # drop the ghosts
         if d.periodic_x:
             wrap_periodic_x(p.pos, p.pos0, p.circ_shift, d.lo[0], d.length_x)
@@ -213,8 +234,9 @@ class ParallelSimulation(Simulation):
                 removed = np.concatenate(comm.allgather(p.id[~inside]))
             p.keep(inside)
         with self.comm_timer:
-            rmax = allmax(comm, float(p.rad.max()) if p.n else 0.0)
-        self.halo = max(self.neighbours.grid_spacing, 2.0 * rmax + self.neighbours.verlet_dist)
+            rmax, longest_bond = allmax(comm, [float(p.rad.max()) if p.n else 0.0,
+                                               longest_bond])
+        self.halo = halo_width(rmax, self.neighbours.verlet_dist, longest_bond)
         builds = self.neighbours.n_builds
         if builds and builds % REBALANCE_EVERY == 0:
             with self.comm_timer:
@@ -570,7 +592,7 @@ def make_parallel(sim: Simulation, comm=None, dims=None) -> Simulation:
     p = sim.particles
     ref = p.pos_rebuild if sim.started else p.pos
     rmax = float(p.rad.max()) if p.n else 0.0
-    halo = max(sim.neighbours.grid_spacing, 2.0 * rmax + sim.neighbours.verlet_dist)
+    halo = halo_width(rmax, sim.neighbours.verlet_dist, _longest_bond(sim, ref))
     dec = None
     saved = getattr(sim, "saved_decomposition_json", None)
     if saved:
