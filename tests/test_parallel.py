@@ -127,7 +127,7 @@ def test_checkpoint_resumes_bit_exact_on_same_ranks_and_correct_on_others(model,
 
 
 # ---------------------------------------------------------------- decomposition
-def test_decomposition_balances_counts_on_cell_planes():
+def test_decomposition_balances_counts():
     rng = np.random.default_rng(1)
     pos = np.column_stack([rng.uniform(0, 10, 4000) ** 2 / 10, rng.uniform(0, 40, 4000),
                            rng.uniform(0, 10, 4000)])          # dense at low x, long in y
@@ -135,13 +135,17 @@ def test_decomposition_balances_counts_on_cell_planes():
     dec = Decomposition.build(pos, dom, 1.0, 4)
     assert dec.dims == (1, 4, 1)                                  # cuts across the long axis
     counts = np.bincount(dec.owner(pos), minlength=4)
-    assert counts.min() > 0.85 * counts.mean()
+    assert list(counts) == [1000] * 4
     cuts = dec.hi[:-1, 1]
-    assert np.allclose(cuts, np.round(cuts))                      # on the 1.0 cell grid
+    assert np.all(np.diff(cuts) >= 1.0)                           # at least a cell apart
+    # crowded particles: the planes keep a cell apart, the counts follow as far as they can
+    crowd = np.column_stack([np.full(100, 5.0), rng.uniform(20, 20.5, 100), np.full(100, 5.0)])
+    dec = Decomposition.build(crowd, dom, 1.0, 4, [1, 4, 1])
+    assert np.all(np.diff(dec.hi[:-1, 1]) >= 1.0 - 1e-12)
     dec = Decomposition.build(pos, dom, 1.0, 4, [2, 2, 0])
     assert dec.dims == (2, 2, 1)
     counts = np.bincount(dec.owner(pos), minlength=4)
-    assert counts.min() > 0.8 * counts.mean()
+    assert counts.min() > 0.95 * counts.mean()
     again = Decomposition.from_json(dec.to_json())
     assert np.array_equal(again.owner(pos), dec.owner(pos))
 

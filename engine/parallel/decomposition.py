@@ -1,11 +1,11 @@
 """Spatial domain decomposition: which rank owns which part of space.
 
 The domain is cut into ``dims = (dx, dy, dz)`` boxes, one per rank (dx * dy * dz = ranks), by
-planes on a grid of cells as wide as the halo (multiples of the cell width from the
-grid-aligned domain's lower corner; the halo is the longest reach: max(2 maxRadius + verletDist,
-longest bond)).
-Cuts are nested, as in a k-d tree: the x cuts split the particles into dx slabs of about equal
-counts, each slab's y cuts split its particles into dy equal parts, and so on — so each rank holds
+planes at least one cell apart, a cell being as wide as the halo (the longest reach:
+max(2 maxRadius + verletDist, longest bond)); an axis of the domain holds as many boxes as it
+holds whole cells at most.
+Cuts are nested, as in a k-d tree: the x cuts split the particles into dx slabs of equal
+counts (each plane half-way between two particles), each slab's y cuts split its particles into dy equal parts, and so on — so each rank holds
 about the same number of particles even in a non-uniform packing. The outermost boxes extend to
 infinity, so every position has an owner. ESyS's mpiDimList fixes dims; a 0 entry is chosen.
 
@@ -67,24 +67,24 @@ def choose_dims(ranks: int, ncells: np.ndarray, extent: np.ndarray, wanted=None,
     return best[1]
 
 
-def _quantile_cuts(values: np.ndarray, parts: int, origin: float, cell: float,
-                   ncell_lo: int, ncell_hi: int) -> list[float]:
-    """parts - 1 cut planes on cell boundaries in (ncell_lo, ncell_hi) cells from ``origin``
-    that split ``values`` into about equal counts, each part at least one cell wide."""
+def _quantile_cuts(values: np.ndarray, parts: int, lo: float, hi: float,
+                   cell: float) -> list[float]:
+    """parts - 1 cut planes in (lo, hi) that split ``values`` into equal counts (each plane
+    half-way between two neighbouring values), every part at least one ``cell`` wide."""
     v = np.sort(values)
-    cuts_m = []
-    prev = ncell_lo
+    n = v.shape[0]
+    cuts = []
+    prev = lo
     for k in range(1, parts):
-        if v.shape[0]:
-            x = v[min(v.shape[0] - 1, (k * v.shape[0]) // parts)]
-            m = int(np.rint((x - origin) / cell))
+        if n >= 2:
+            i = min(max((k * n) // parts, 1), n - 1)
+            x = 0.5 * (v[i - 1] + v[i])
         else:
-            m = ncell_lo + (k * (ncell_hi - ncell_lo)) // parts
-        m = max(m, prev + 1)
-        m = min(m, ncell_hi - (parts - k))
-        cuts_m.append(m)
-        prev = m
-    return [origin + m * cell for m in cuts_m]
+            x = lo + k * (hi - lo) / parts
+        x = min(max(x, prev + cell), hi - (parts - k) * cell)
+        cuts.append(float(x))
+        prev = x
+    return cuts
 
 
 class Decomposition:
@@ -122,8 +122,8 @@ class Decomposition:
             parts = dims[axis]
             per = len(ranks_here) // parts
             if parts > 1:
-                cuts = _quantile_cuts(pos[sel, axis], parts, origin[axis], cell, 0,
-                                      int(ncells[axis]))
+                cuts = _quantile_cuts(pos[sel, axis], parts, origin[axis],
+                                      origin[axis] + ncells[axis] * cell, cell)
             else:
                 cuts = []
             edges = [lo[ranks_here[0], axis]] + cuts + [hi[ranks_here[0], axis]]
