@@ -295,8 +295,17 @@ class LsmMpi:
             from engine.parallel import make_parallel, world
             comm = world()
             if comm is not None:
+                from engine.parallel import DecompositionError
                 dims = self.mpiDimList if any(self.mpiDimList) else None
-                self._sim = sim = make_parallel(sim, comm, dims)
+                try:
+                    self._sim = sim = make_parallel(sim, comm, dims)
+                except DecompositionError as exc:
+                    hint = ""
+                    if dims and int(np.prod(dims)) != comm.Get_size():
+                        hint = (f" (dembatch has no master process: ESyS's mpirun -np "
+                                f"{int(np.prod(dims)) + 1} is mpiexec -n {int(np.prod(dims))} "
+                                f"here)")
+                    raise DecompositionError(f"{exc}{hint}") from None
         return sim
 
     def _particles(self):

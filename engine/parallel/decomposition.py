@@ -3,11 +3,11 @@
 The domain is cut into ``dims = (dx, dy, dz)`` boxes, one per rank (dx * dy * dz = ranks), by
 planes at least one cell apart, a cell being as wide as the halo (the longest reach:
 max(2 maxRadius + verletDist, longest bond)); an axis of the domain holds as many boxes as it
-holds whole cells at most.
-Cuts are nested, as in a k-d tree: the x cuts split the particles into dx slabs of equal
-counts (each plane half-way between two particles), each slab's y cuts split its particles into dy equal parts, and so on — so each rank holds
-about the same number of particles even in a non-uniform packing. The outermost boxes extend to
-infinity, so every position has an owner. ESyS's mpiDimList fixes dims; a 0 entry is chosen.
+holds whole cells at most. Cuts are nested, as in a k-d tree: the x cuts split the particles
+into dx slabs of equal counts (each plane half-way between two particles), each slab's y cuts
+split its particles into dy equal parts, and so on — so each rank holds about the same number
+of particles even in a non-uniform packing. The outermost boxes extend to infinity, so every
+position has an owner. ESyS's mpiDimList fixes dims; a 0 entry is chosen.
 
 Ranks are numbered x-slab major: rank = (ix * dy + iy) * dz + iz.
 """
@@ -42,8 +42,9 @@ def choose_dims(ranks: int, ncells: np.ndarray, extent: np.ndarray, wanted=None,
         raise DecompositionError(f"mpiDimList must be 3 integers >= 0, got {wanted}")
     fixed = int(np.prod([v for v in wanted if v > 0])) if any(wanted) else 1
     if all(v > 0 for v in wanted) and fixed != ranks:
-        raise DecompositionError(f"mpiDimList {wanted} has {fixed} boxes but the run has {ranks} "
-                                 f"ranks; their product must equal the number of ranks")
+        raise DecompositionError(f"mpiDimList {wanted} has {fixed} box"
+                                 f"{'es' if fixed != 1 else ''} but the run has {ranks} ranks; "
+                                 f"their product must equal the number of ranks")
     if ranks % fixed:
         raise DecompositionError(f"mpiDimList {wanted}: {ranks} ranks cannot be split with "
                                  f"{fixed} boxes along the fixed axes")
