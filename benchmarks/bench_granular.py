@@ -27,7 +27,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
-def build_block(seed: int = 0):
+def build_block(seed: int = 0, half_width: float = 5.0, height: float = 10.0,
+                domain_half: float = 20.0, pack=None):
+    """The slope_friction_walls.py workload: a frictional block of radii 0.2..0.5 in a box of
+    side 2 half_width and the given height, its bottom layer bonded to the floor, elastic
+    side walls, gravity and damping. ``pack``: random_box_pack or a cached stand-in."""
     import numpy as np
 
     from engine import (
@@ -41,18 +45,20 @@ def build_block(seed: int = 0):
     )
     from engine.geometry import random_box_pack
 
-    pos, rad = random_box_pack((-5, 0, -5), (5, 10, 5), 0.2, 0.5, max_insert_fails=1000, seed=seed)
-    sim = Simulation(Domain((-20, -20, -20), (20, 20, 20)), 2.5, 0.1, 1e-4)
+    w = half_width
+    pos, rad = (pack or random_box_pack)((-w, 0, -w), (w, height, w), 0.2, 0.5,
+                                         max_insert_fails=1000, seed=seed)
+    sim = Simulation(Domain((-domain_half,) * 3, (domain_half,) * 3), 2.5, 0.1, 1e-4)
     tags = np.where(pos[:, 1] < 1.1 * rad, 12321, 0)
     sim.add_particles(pos, rad, tags=tags)
-    for name, o, n in (("floor", (0, 0, 0), (0, 1, 0)), ("left", (-5, 0, 0), (1, 0, 0)),
-                       ("right", (5, 0, 0), (-1, 0, 0)), ("back", (0, 0, -5), (0, 0, 1)),
-                       ("front", (0, 0, 5), (0, 0, -1))):
+    for name, o, n in (("floor", (0, 0, 0), (0, 1, 0)), ("left", (-w, 0, 0), (1, 0, 0)),
+                       ("right", (w, 0, 0), (-1, 0, 0)), ("back", (0, 0, -w), (0, 0, 1)),
+                       ("front", (0, 0, w), (0, 0, -1))):
         sim.add_wall(name, o, n)
     sim.add_interaction(NRotFrictionPrms("friction", 1000.0, 0.6, 100.0, True))
     sim.add_interaction(NRotBondedWallPrms("floor_bonds", "floor", 10000.0, 12321))
-    for w in ("left", "right", "back", "front"):
-        sim.add_interaction(NRotElasticWallPrms(w + "_repell", w, 10000.0))
+    for wall in ("left", "right", "back", "front"):
+        sim.add_interaction(NRotElasticWallPrms(wall + "_repell", wall, 10000.0))
     sim.add_interaction(GravityPrms("gravity", (0.0, -9.81, 0.0)))
     sim.add_interaction(LinDampingPrms("viscosity", 0.1, 100))
     return sim

@@ -91,33 +91,10 @@ def cached_pack(cache_dir: str):
 
 # ------------------------------------------------------------------------------ models
 def build_granular(pack):
-    import numpy as np
-
-    from engine import (
-        Domain,
-        GravityPrms,
-        LinDampingPrms,
-        NRotBondedWallPrms,
-        NRotElasticWallPrms,
-        NRotFrictionPrms,
-        Simulation,
-    )
-
-    pos, rad = pack((-15, 0, -15), (15, 22, 15), 0.2, 0.5, max_insert_fails=1000, seed=0)
-    sim = Simulation(Domain((-35, -35, -35), (35, 35, 35)), 2.5, 0.1, 1e-4)
-    tags = np.where(pos[:, 1] < 1.1 * rad, 12321, 0)
-    sim.add_particles(pos, rad, tags=tags)
-    for name, o, n in (("floor", (0, 0, 0), (0, 1, 0)), ("left", (-15, 0, 0), (1, 0, 0)),
-                       ("right", (15, 0, 0), (-1, 0, 0)), ("back", (0, 0, -15), (0, 0, 1)),
-                       ("front", (0, 0, 15), (0, 0, -1))):
-        sim.add_wall(name, o, n)
-    sim.add_interaction(NRotFrictionPrms("friction", 1000.0, 0.6, 100.0, True))
-    sim.add_interaction(NRotBondedWallPrms("floor_bonds", "floor", 10000.0, 12321))
-    for w in ("left", "right", "back", "front"):
-        sim.add_interaction(NRotElasticWallPrms(w + "_repell", w, 10000.0))
-    sim.add_interaction(GravityPrms("gravity", (0.0, -9.81, 0.0)))
-    sim.add_interaction(LinDampingPrms("viscosity", 0.1, 100))
-    return sim
+    """bench_granular.py's block scaled to (-15,0,-15)..(15,22,15): ~107 000 particles."""
+    sys.path.insert(0, HERE)
+    from bench_granular import build_block
+    return build_block(0, half_width=15.0, height=22.0, domain_half=35.0, pack=pack)
 
 
 class NullSink:

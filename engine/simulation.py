@@ -455,20 +455,30 @@ class Simulation:
         self.step += 1
         for r in self.pre_step:
             r.run()
-        p = self.particles
-        if self._needs_rebuild or self.neighbours.needs_rebuild(p.pos, p.pos_rebuild):
+        if self._rebuild_due():
             self._rebuild()
         self._update_bonds()
         self.compute_forces()
-        if self.rotational:
-            integrate_rotation(p.quat, p.angvel, p.torque, p.inv_inertia, p.rotates, self.dt,
-                               self.domain.two_d)
-        integrate_translation(p.pos, p.vel, p.force, p.inv_mass, p.dynamic, self.dt,
-                              self.domain.two_d)
+        self._integrate()
         for s in self.savers:
             s.on_step(self)
         for r in self.post_step:
             r.run()
+
+    def _rebuild_due(self) -> bool:
+        """A neighbour rebuild is due: forced, or a particle moved more than verletDist / 2."""
+        p, n = self.particles, self.n_owned
+        return self._needs_rebuild or self.neighbours.needs_rebuild(p.pos[:n],
+                                                                    p.pos_rebuild[:n])
+
+    def _integrate(self) -> None:
+        """Integration of the particles this process owns (integrate.py)."""
+        p, n = self.particles, self.n_owned
+        if self.rotational:
+            integrate_rotation(p.quat[:n], p.angvel[:n], p.torque[:n], p.inv_inertia[:n],
+                               p.rotates[:n], self.dt, self.domain.two_d)
+        integrate_translation(p.pos[:n], p.vel[:n], p.force[:n], p.inv_mass[:n], p.dynamic[:n],
+                              self.dt, self.domain.two_d)
 
     def run(self, n_steps: int) -> None:
         for _ in range(int(n_steps)):

@@ -25,11 +25,10 @@ import copy
 import numpy as np
 
 from engine.bonds import BondGroup
-from engine.integrate import integrate_rotation, integrate_translation
 from engine.laws.bonded_wall import BondedWallGroup, bonded_wall_response
 from engine.laws.elastic_wall import ElasticWallGroup, elastic_wall_response
 from engine.laws.trimesh_wall import ElasticTriMeshGroup
-from engine.neighbours import ID_LIMIT, max_displacement_sq, pair_keys, wrap_periodic_x
+from engine.neighbours import ID_LIMIT, pair_keys, wrap_periodic_x
 from engine.parallel.comm import CommTimer, allmax, allsum, any_rank, pack_ghosts, unpack_ghosts
 from engine.parallel.decomposition import Decomposition
 from engine.particles import Particles
@@ -393,30 +392,13 @@ class ParallelSimulation(Simulation):
         with self.comm_timer:
             return any_rank(self.comm, flag)
 
-    def step_once(self) -> None:
-        if not self._started:
-            self.start()
-        self.step += 1
-        for r in self.pre_step:
-            r.run()
-        p, n = self.particles, self._n_owned
-        half = 0.5 * self.neighbours.verlet_dist
-        moved = n > 0 and max_displacement_sq(p.pos[:n], p.pos_rebuild[:n]) > half * half
-        if self._any(self._needs_rebuild or moved):
-            self._rebuild()
-        self._update_bonds()
-        self.compute_forces()
-        n = self._n_owned   # the rebuild may have changed it
-        if self.rotational:
-            integrate_rotation(p.quat[:n], p.angvel[:n], p.torque[:n], p.inv_inertia[:n],
-                               p.rotates[:n], self.dt, self.domain.two_d)
-        integrate_translation(p.pos[:n], p.vel[:n], p.force[:n], p.inv_mass[:n], p.dynamic[:n],
-                              self.dt, self.domain.two_d)
+    def _rebuild_due(self) -> bool:
+        """Due on every rank as soon as it is due on one (one Allreduce)."""
+        return self._any(super()._rebuild_due())
+
+    def _integrate(self) -> None:
+        super()._integrate()
         self._exchange_halo()
-        for s in self.savers:
-            s.on_step(self)
-        for r in self.post_step:
-            r.run()
 
     def apply_force_to_wall(self, group_name: str, force) -> None:
         """ESyS applyForceToWall with the particles' response summed over the ranks at each
