@@ -26,6 +26,86 @@ from engine.checkpoint import load_checkpoint, save_checkpoint  # noqa: E402
 from engine.parallel import make_parallel, world  # noqa: E402
 
 
+def mixed_rot():
+    """RotSpheres: NRotBond in the lower half, RotFriction elsewhere (excluded where bonded),
+    the two halves pushed into each other; gravity, walls, a loader, both dampings."""
+    from engine import (
+        Domain,
+        GravityPrms,
+        LinDampingPrms,
+        NRotElasticWallPrms,
+        RotDampingPrms,
+        RotFrictionPrms,
+        Simulation,
+        WallLoader,
+    )
+    from engine.geometry import find_connections, random_box_pack
+    from engine.laws.nrot_bond import NRotBondPrms
+    from engine.savers import Saver, Schedule
+    pos, rad = random_box_pack((-3, 0, -3), (3, 6, 3), 0.3, 0.6, max_insert_fails=300, seed=7)
+    sim = Simulation(Domain((-10, -10, -10), (10, 12, 10)), 2.0, 0.05, 1e-4, "RotSphere")
+    sim.add_particles(pos, rad, vel=np.column_stack([np.zeros(len(rad)), -np.sign(
+        pos[:, 1] - 3.0), np.zeros(len(rad))]) * 0.5)
+    id1, id2 = find_connections(pos, rad, sim.particles.id, 0.01)
+    low = (pos[id1, 1] < 3.0) & (pos[id2, 1] < 3.0)
+    sim.add_connections(id1[low], id2[low], 1)
+    sim.add_wall("floor", (0, -1, 0), (0, 1, 0))
+    sim.add_wall("top", (0, 7, 0), (0, -1, 0))
+    sim.add_interaction(NRotBondPrms("bonds", 1e4, 0.02, 1))
+    sim.add_interaction(RotFrictionPrms("fric", 1e4, 0.4, 0.6, 1e4))
+    sim.create_exclusion("bonds", "fric")
+    sim.add_interaction(NRotElasticWallPrms("floor_repel", "floor", 1e4))
+    sim.add_interaction(NRotElasticWallPrms("top_repel", "top", 1e4))
+    sim.add_interaction(GravityPrms("gravity", (0, -9.81, 0)))
+    sim.add_interaction(LinDampingPrms("lin", 0.01, 50))
+    sim.add_interaction(RotDampingPrms("rot", 0.01, 50))
+    sim.pre_step.append(WallLoader(sim, "top", (0, -1.0, 0), 0, 100))
+    for name, spec in (("nbonds", {"kind": "interaction_scalar", "group": "bonds",
+                                   "field": "count"}),
+                       ("epot", {"kind": "interaction_scalar", "group": "bonds",
+                                 "field": "potential_energy"}),
+                       ("touching", {"kind": "interaction_scalar", "group": "fric",
+                                     "field": "count"}),
+                       ("ekin", {"kind": "particle_scalar", "field": "e_kin"}),
+                       ("walls", {"kind": "wall_vector", "walls": ["floor", "top"],
+                                  "field": "Force"})):
+        sim.savers.append(Saver(name, spec, Schedule(0, 10 ** 9, 5), None))
+    return sim
+
+
+def elastic2d():
+    """2D NRotElastic discs poured onto a floor between two walls, not periodic."""
+    from engine import (
+        Domain,
+        GravityPrms,
+        LinDampingPrms,
+        NRotElasticPrms,
+        NRotElasticWallPrms,
+        Simulation,
+    )
+    from engine.geometry import random_box_pack
+    from engine.savers import Saver, Schedule
+    pos, rad = random_box_pack((0, 1, 0), (12, 7, 0), 0.2, 0.4, max_insert_fails=300, seed=11)
+    sim = Simulation(Domain((-1, -1, 0), (13, 9, 0), two_d=True), 1.0, 0.1, 1e-3)
+    sim.add_particles(pos, rad)
+    sim.set_density(0, -1, 10.0)
+    for name, o, n in (("floor", (0, 0, 0), (0, 1, 0)), ("left", (0, 0, 0), (1, 0, 0)),
+                       ("right", (12, 0, 0), (-1, 0, 0))):
+        sim.add_wall(name, o, n)
+        sim.add_interaction(NRotElasticWallPrms(name + "_repel", name, 1e3))
+    sim.add_interaction(NRotElasticPrms("elastic", 1e3))
+    sim.add_interaction(GravityPrms("gravity", (0, -9.81, 0)))
+    sim.add_interaction(LinDampingPrms("lin", 0.05, 50))
+    sim.savers.append(Saver("ekin", {"kind": "particle_scalar", "field": "e_kin"},
+                            Schedule(0, 10 ** 9, 5), None))
+    sim.savers.append(Saver("count", {"kind": "interaction_scalar", "group": "elastic",
+                                      "field": "count"}, Schedule(0, 10 ** 9, 5), None))
+    return sim
+
+
+EXTRA = {"mixed_rot": mixed_rot, "elastic2d": elastic2d}
+
+
 class Recorder:
     def __init__(self):
         self.rows = []
@@ -57,6 +137,8 @@ def main() -> None:
         from engine.scenarios import resolve
         name = a.model[len("scenario-"):]
         sim = STANDARD[name].build(resolve(name, dict(SMALL[name], **{"time.steps": a.steps})))
+    elif a.model in EXTRA:
+        sim = EXTRA[a.model]()
     else:
         sim = SCENARIOS[a.model]()
     if a.perturb:

@@ -59,6 +59,8 @@ CASES = {
     "ucs": 2000,            # BrittleBeam bonds breaking, RotSphere friction, wall loaders
     "shear2d": 2000,        # 2D, periodic x, bonded walls, servo wall, sheared wall
     "hopper": 1500,         # tri-mesh floor, particles removed below it, elastic walls
+    "mixed_rot": 2000,      # RotSphere: NRotBond, RotFriction with exclusion, both dampings
+    "elastic2d": 1000,      # 2D NRotElastic discs poured onto a floor, not periodic
     "scenario-ucs": 1500,
     "scenario-shearcell": 1500,
     "scenario-hopper": 1500,
