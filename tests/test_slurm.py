@@ -119,7 +119,7 @@ def test_array_runs_every_job_and_no_duplicates(tmp_path):
 def test_time_limit_checkpoint_and_continue_until_done(tmp_path):
     # a block that jams on a small outlet keeps its ~1600 particles: ~100 s of work on this
     # kind of machine, while SLURM signals each allocation within its first 30 s
-    steps = 600000
+    steps = 1000000
     shape = {"width": 8.0, "outlet": 2.0}
     ref = reference(tmp_path, "long", steps, 0.6, **shape)
     root = tmp_path / "jobs"
@@ -165,21 +165,32 @@ def test_two_rank_job_under_srun_continues_across_allocations_bit_identical(tmp_
 
 
 def test_cancel_stops_a_running_task(tmp_path):
+    # a block that jams on a small outlet: minutes of work, so it is still running when
+    # cancelled (a draining hopper empties and then runs its remaining steps in seconds)
     root = tmp_path / "jobs"
-    exp = experiment(tmp_path, "stop", 2000000)
+    exp = experiment(tmp_path, "stop", 2000000, width=8.0, outlet=2.0)
     assert cli("submit", str(exp), "--scheduler", "slurm", root=root).returncode == 0
     deadline = time.time() + 120
-    while time.time() < deadline and status(root)[0]["status"] != "running":
+    seen = None
+    while time.time() < deadline:
+        seen = status(root)[0]["status"]
+        if seen == "running":          # (SLURM may signal an allocation early: it may be
+            break                      # between two allocations a moment later)
         time.sleep(1)
-    assert status(root)[0]["status"] == "running"
+    assert seen == "running"
     r = cli("cancel", "stop", root=root)
     assert r.returncode == 0 and "cancelled" in r.stdout
-    deadline = time.time() + 120
-    while time.time() < deadline and status(root)[0]["status"] == "running":
-        time.sleep(1)
+    deadline = time.time() + 180
+    while time.time() < deadline:
+        st = status(root)[0]
+        q = subprocess.run(["squeue", "-h", "-n", "dembatch-stop"], capture_output=True,
+                           text=True)
+        if st["status"] != "running" and q.stdout.strip() == "":
+            break
+        time.sleep(2)
     time.sleep(5)
     st = status(root)[0]
-    assert st["status"] == "interrupted" and st["step"] < 2000000
+    assert st["status"] == "interrupted" and st["step"] < 2000000, st
     q = subprocess.run(["squeue", "-h", "-n", "dembatch-stop"], capture_output=True, text=True)
     assert q.stdout.strip() == ""                              # nothing queued again
 
