@@ -46,7 +46,6 @@ import argparse
 import hashlib
 import json
 import os
-import shutil
 import statistics
 import subprocess
 import sys
@@ -366,11 +365,12 @@ def _maxrss_mb() -> float:
 
 # ------------------------------------------------------------------------------ driver
 def find_mpiexec(given: str | None) -> str:
+    """--mpiexec, else the launcher the workflow uses (dembatch.schedulers.mpiexec)."""
     if given:
         return given
-    # the mpich wheel's launcher next to this interpreter (Debian's Open MPI one may be on PATH)
-    here = os.path.join(os.path.dirname(sys.executable), "mpiexec")
-    return here if os.path.exists(here) else (shutil.which("mpiexec") or "mpiexec")
+    sys.path.insert(0, ROOT)
+    from dembatch.schedulers import mpiexec
+    return mpiexec()
 
 
 def launch(model: str, ranks: int, steps: int, a) -> dict:

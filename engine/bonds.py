@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.neighbours import pair_keys
+from engine.neighbours import id_keys
 
 
 def slots_of(ids_sorted_order, ids_sorted, wanted):
@@ -69,9 +69,7 @@ class BondGroup:
 
     def keys(self) -> np.ndarray:
         """Pair keys (min id, max id) of the bonds in the group."""
-        return pair_keys(np.arange(self.n), np.arange(self.n) + self.n,
-                         np.concatenate([self.id1, self.id2])) if self.n else \
-            np.zeros(0, np.int64)
+        return id_keys(self.id1, self.id2)
 
     def on_rebuild(self, sim, old_keys) -> None:
         """Particles may have been removed or reordered: re-find the slots; bonds whose

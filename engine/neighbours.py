@@ -153,6 +153,13 @@ def pair_keys(pi, pj, ids):
     return keys
 
 
+def id_keys(id1: np.ndarray, id2: np.ndarray) -> np.ndarray:
+    """The same 64-bit keys (min id, max id) from two arrays of particle ids."""
+    id1 = np.asarray(id1, np.int64)
+    id2 = np.asarray(id2, np.int64)
+    return np.minimum(id1, id2) * ID_LIMIT + np.maximum(id1, id2)
+
+
 @njit(cache=True, error_model="numpy")
 def remap_rows(old_keys, old_rows, new_keys, new_rows):
     """Copy each history row of old_rows to the new pair with the same key; others stay zero."""

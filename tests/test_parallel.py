@@ -24,8 +24,12 @@ DRIVER = HERE / "mpi_driver.py"
 
 
 def mpiexec() -> str | None:
-    here = Path(sys.executable).parent / "mpiexec"
-    return str(here) if here.exists() else shutil.which("mpiexec")
+    """The launcher the workflow uses, or None where there is none."""
+    from dembatch.schedulers import mpiexec as launcher
+    try:
+        return launcher()
+    except RuntimeError:
+        return None
 
 
 needs_mpi = pytest.mark.skipif(mpiexec() is None, reason="no mpiexec (pip install mpich)")

@@ -28,7 +28,7 @@ from engine.bonds import BondGroup
 from engine.laws.bonded_wall import BondedWallGroup, bonded_wall_response
 from engine.laws.elastic_wall import ElasticWallGroup, elastic_wall_response
 from engine.laws.trimesh_wall import ElasticTriMeshGroup
-from engine.neighbours import ID_LIMIT, pair_keys, wrap_periodic_x
+from engine.neighbours import ID_LIMIT, id_keys, pair_keys, wrap_periodic_x
 from engine.parallel.comm import CommTimer, allmax, allsum, any_rank, pack_ghosts, unpack_ghosts
 from engine.parallel.decomposition import Decomposition
 from engine.particles import Particles
@@ -59,12 +59,6 @@ def _set_fields(p: Particles, parts: list[dict], order=None) -> None:
 
 def _bond_rows(g: BondGroup, mask) -> dict:
     return {f: getattr(g, f)[mask] for f in BOND_FIELDS}
-
-
-def _bond_keys(id1, id2) -> np.ndarray:
-    a = np.minimum(id1, id2)
-    b = np.maximum(id1, id2)
-    return a * ID_LIMIT + b
 
 
 def halo_width(rmax: float, verlet_dist: float, longest_bond: float) -> float:
@@ -193,7 +187,7 @@ class ParallelSimulation(Simulation):
     def _set_bonds(self, g: BondGroup, parts: list[dict], removed) -> None:
         """The bonds of ``parts`` with an owned particle, once each, in key order."""
         rows = {f: np.concatenate([d[f] for d in parts]) for f in BOND_FIELDS}
-        keys = _bond_keys(rows["id1"], rows["id2"])
+        keys = id_keys(rows["id1"], rows["id2"])
         _, first = np.unique(keys, return_index=True)   # sorted by key, duplicates dropped
         owned_ids = self.particles.id[:self._n_owned]
         sel = first[np.isin(rows["id1"][first], owned_ids) | np.isin(rows["id2"][first],
@@ -214,9 +208,6 @@ class ParallelSimulation(Simulation):
 
     # ---------------------------------------------------------------- rebuild
     def _rebuild(self) -> None:
-        self._rebuild_parallel()
-
-    def _rebuild_parallel(self) -> None:
         p, d, comm = self.particles, self.domain, self.comm
         old_keys = self.neighbours.keys
         longest_bond = _longest_bond(self)                        # ghosts still in place
@@ -499,7 +490,7 @@ class ParallelSimulation(Simulation):
 
         a1 = np.concatenate([m["pairs"][0] for m in everything])
         a2 = np.concatenate([m["pairs"][1] for m in everything])
-        keys = _bond_keys(a1, a2)
+        keys = id_keys(a1, a2)
         _, first = np.unique(keys, return_index=True)
         g_nb = copy.copy(nb)
         g_nb.pair_i, g_nb.pair_j = slots(a1[first]), slots(a2[first])
@@ -520,7 +511,7 @@ class ParallelSimulation(Simulation):
                 c.pj = slots(np.concatenate([r["pj"] for r in rows])[first])
             elif isinstance(g, BondGroup):
                 cat = {f: np.concatenate([r[f] for r in rows]) for f in BOND_FIELDS}
-                _, first = np.unique(_bond_keys(cat["id1"], cat["id2"]), return_index=True)
+                _, first = np.unique(id_keys(cat["id1"], cat["id2"]), return_index=True)
                 for f in BOND_FIELDS:
                     setattr(c, f, np.ascontiguousarray(cat[f][first]))
                 c.s1, c.s2 = slots(c.id1), slots(c.id2)
