@@ -57,9 +57,7 @@ from __future__ import annotations
 
 import datetime
 import difflib
-import hashlib
 import itertools
-import json
 import os
 import re
 import tomllib
@@ -67,6 +65,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from engine.scenarios import SCENARIOS, resolve
+from jobs.jobdir import param_hash
 
 __all__ = ["Experiment", "ExperimentError", "load_experiment", "param_hash", "parse_slurm_time"]
 
@@ -110,13 +109,6 @@ class Experiment:
     def hashes(self) -> list[str]:
         """param_hash of every point, in order."""
         return [param_hash(self.scenario, p) for p in self.points]
-
-
-def param_hash(scenario: str, params: dict) -> str:
-    """Stable identity of one point: first 16 hex digits of the sha256 of
-    ``json.dumps({"scenario": scenario, "params": params}, sort_keys=True)`` (floats as repr)."""
-    text = json.dumps({"scenario": scenario, "params": params}, sort_keys=True)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 # ----------------------------------------------------------------------------- helpers

@@ -1,25 +1,26 @@
 """HDF5 restart checkpoints: the complete state of a Simulation in one file, global and ordered
 by particle id (so it does not depend on how work was split), written atomically.
 
-``save_checkpoint(sim, path)`` writes ``path.tmp``, flushes and fsyncs it, then renames it over
-``path``. ``load_checkpoint(path)`` rebuilds a Simulation that continues bit for bit as the
-original would have. What is saved (layout in docs/checkpoint-format.md):
-particles (every field), the Verlet list and its schedule (positions at the last rebuild),
-every interaction group with its parameters, per-pair histories keyed by particle ids, bonds
-with their constants and last forces, exclusions, walls, meshes, native loaders (WallLoader,
-ServoWallLoader) with their counters, saver specifications and schedules, step, time and dt.
+``save_checkpoint(sim, path)`` writes a temporary file beside ``path``, flushes and fsyncs it,
+then renames it over ``path`` (engine/atomic.py). ``load_checkpoint(path)`` rebuilds a
+Simulation that continues bit for bit as the original would have. What is saved (layout in
+docs/checkpoint-format.md): particles (every field), the Verlet list and its schedule
+(positions at the last rebuild), every interaction group with its parameters, per-pair
+histories keyed by particle ids, bonds with their constants and last forces, exclusions,
+walls, meshes, native loaders (WallLoader, ServoWallLoader) with their counters, saver
+specifications and schedules, step, time and dt.
 Python runnables (user callbacks) are not saved: the caller adds them again after loading.
 """
 from __future__ import annotations
 
 import dataclasses
 import json
-import os
 
 import h5py
 import numpy as np
 
 from engine import __version__
+from engine.atomic import atomic_path
 from engine.domain import Domain
 from engine.loaders import ServoWallLoader, WallLoader
 from engine.savers import Saver, Schedule
@@ -62,13 +63,12 @@ def _all_groups(sim):
 def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict | None = None):
     """Write the whole state of ``sim`` to ``path`` (HDF5), atomically."""
     path = str(path)
-    tmp = path + ".tmp"
     p = sim.particles
     order = np.argsort(p.id, kind="stable")
     if not np.array_equal(order, np.arange(p.n)):
         raise RuntimeError("internal: particle slots are not in id order")
     ids = p.id
-    with h5py.File(tmp, "w") as f:
+    with atomic_path(path) as tmp, h5py.File(tmp, "w") as f:
         f.attrs.update({"format": FORMAT, "format_version": FORMAT_VERSION,
                         "engine_version": __version__, "scenario": scenario,
                         "step": sim.step, "time": sim.time, "dt": sim.dt,
@@ -150,13 +150,6 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
             else:
                 g.attrs["spec"] = json.dumps({"name": type(s).__name__, "spec": None})
         f.flush()
-        os.fsync(f.id.get_vfd_handle())
-    os.replace(tmp, path)
-    dfd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
-    try:
-        os.fsync(dfd)
-    finally:
-        os.close(dfd)
 
 
 def _dataset(group, name, data) -> None:

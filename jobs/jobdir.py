@@ -15,6 +15,7 @@ Every write goes to a temporary file that is then renamed over the target.
 from __future__ import annotations
 
 import fcntl
+import hashlib
 import json
 import os
 import re
@@ -22,6 +23,11 @@ import socket
 import tempfile
 import time
 from pathlib import Path
+
+from engine.atomic import write_bytes_atomic, write_text_atomic
+
+__all__ = ["JobDir", "JobRoot", "ID_RE", "STATUSES", "param_hash", "write_json_atomic",
+           "write_bytes_atomic", "write_text_atomic"]
 
 STATUSES = ("pending", "running", "interrupted", "done", "failed")
 ID_RE = re.compile(r"^job(\d+)$")
@@ -32,18 +38,17 @@ class JobLocked(RuntimeError):
 
 
 def write_json_atomic(path: Path, data) -> None:
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            json.dump(data, fh, indent=1, sort_keys=True)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    """``data`` as indented JSON (sorted keys), written atomically (engine/atomic.py)."""
+    write_text_atomic(path, json.dumps(data, indent=1, sort_keys=True))
+
+
+def param_hash(scenario: str, params: dict) -> str:
+    """Stable identity of one job: first 16 hex digits of the sha256 of
+    ``json.dumps({"scenario": scenario, "params": params}, sort_keys=True)`` (floats as repr).
+    ``params`` are the resolved simulation parameters only: run and analysis settings are not
+    part of a job's identity."""
+    text = json.dumps({"scenario": scenario, "params": params}, sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 class JobDir:

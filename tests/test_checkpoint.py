@@ -76,7 +76,7 @@ def test_checkpoint_write_is_atomic_and_versioned(tmp_path):
     sim.run(5)
     path = tmp_path / "c.h5"
     save_checkpoint(sim, path, scenario="shear2d")
-    assert path.exists() and not (tmp_path / "c.h5.tmp").exists()
+    assert path.exists() and not list(tmp_path.glob("*.tmp")) and not list(tmp_path.glob(".*"))
     with h5py.File(path) as f:
         assert f.attrs["format_version"] == 1 and f.attrs["step"] == 5
         assert np.all(np.diff(f["particles/id"][()]) > 0)      # ordered by particle id
