@@ -10,24 +10,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine.neighbours import id_keys
-
-
-def slots_of(ids_sorted_order, ids_sorted, wanted):
-    """Slots of the particle ids ``wanted`` (-1 where the id is gone)."""
-    where = np.searchsorted(ids_sorted, wanted)
-    where = np.minimum(where, max(ids_sorted.shape[0] - 1, 0))
-    found = ids_sorted.shape[0] > 0
-    ok = (ids_sorted[where] == wanted) if found else np.zeros(wanted.shape, bool)
-    return np.where(ok, ids_sorted_order[where] if found else -1, -1)
+from engine.neighbours import id_keys, min_image_rows, slots_of_ids
 
 
 class BondGroup:
-    """The bonds of one tag under one bond law (ESyS: a bonded interaction group)."""
+    """The bonds of one tag under one bond law (ESyS: a bonded interaction group). Made from
+    the simulation's connections of ``prms.tag`` (``BondGroup(prms, sim)``, the registry's
+    default for bond laws) or from explicit id arrays."""
 
     category = "bond"
+    #: particle-slot arrays (engine/pairs.py); the bonds themselves are kept by id
+    slot_fields = {"s1": (), "s2": ()}
 
-    def __init__(self, prms, sim, id1: np.ndarray, id2: np.ndarray):
+    def __init__(self, prms, sim, id1: np.ndarray | None = None, id2: np.ndarray | None = None):
+        if id1 is None:
+            c1, c2, tag = sim.connections
+            sel = tag == prms.tag
+            id1, id2 = c1[sel], c2[sel]
         self.prms = prms
         self.name = prms.name
         self.id1 = np.asarray(id1, np.int64)
@@ -40,10 +39,7 @@ class BondGroup:
                              f"a particle id that does not exist")
         p = sim.particles
         x1, x2 = p.pos[self.s1], p.pos[self.s2]
-        d0 = x2 - x1
-        if sim.domain.periodic_x:
-            lx = sim.domain.length_x
-            d0[:, 0] -= lx * np.floor(d0[:, 0] / lx + 0.5)
+        d0 = min_image_rows(x2 - x1, sim.domain)
         self.d0 = d0
         self.const = prms.constants(x1, x1 + d0, p.rad[self.s1], p.rad[self.s2],
                                     sim.domain.two_d)
@@ -59,15 +55,14 @@ class BondGroup:
 
     def _map_slots(self, sim) -> None:
         ids = sim.particles.id
-        order = np.argsort(ids, kind="stable")
-        self.s1 = slots_of(order, ids[order], self.id1)
-        self.s2 = slots_of(order, ids[order], self.id2)
+        self.s1 = slots_of_ids(ids, self.id1)
+        self.s2 = slots_of_ids(ids, self.id2)
 
     def _keep(self, mask: np.ndarray) -> None:
         for f in ("id1", "id2", "s1", "s2", "d0", "const", "state", "rsum"):
             setattr(self, f, np.ascontiguousarray(getattr(self, f)[mask]))
 
-    def keys(self) -> np.ndarray:
+    def pair_keys(self) -> np.ndarray:
         """Pair keys (min id, max id) of the bonds in the group."""
         return id_keys(self.id1, self.id2)
 
@@ -86,7 +81,7 @@ class BondGroup:
         broken = self.prms.broken(self)
         if not broken.any():
             return np.zeros(0, np.int64)
-        keys = self.keys()[broken]
+        keys = self.pair_keys()[broken]
         self.n_broken += int(broken.sum())
         self._keep(~broken)
         return keys

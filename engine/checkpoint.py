@@ -22,16 +22,18 @@ import numpy as np
 from engine import __version__
 from engine.atomic import atomic_path
 from engine.domain import Domain
+from engine.laws import prms_classes
 from engine.loaders import ServoWallLoader, WallLoader
+from engine.neighbours import pair_keys, slots_of_ids
+from engine.pairs import prms_of
 from engine.savers import Saver, Schedule
 from engine.simulation import Simulation
 
 FORMAT = "dembatch-checkpoint"
 FORMAT_VERSION = 1
 
-#: group attributes that hold particle slots; stored as particle ids
-SLOT_FIELDS = {"pi", "pj", "candidates", "slots", "s1", "s2", "tri_p", "edge_p", "corner_p"}
-#: group attributes that are references or derived, not state
+#: group attributes that are references or derived, not state (the arrays of particle slots a
+#: group names in its ``slot_fields`` are stored as particle ids)
 SKIP_FIELDS = {"prms", "name", "wall", "mesh", "mesh_name", "excluders", "quantity"}
 
 
@@ -39,25 +41,8 @@ class CheckpointError(ValueError):
     """A checkpoint file that cannot be loaded; the message names the file and the problem."""
 
 
-def _prms_classes() -> dict:
-    from engine import laws
-    from engine.laws.brittle_beam import BrittleBeamPrms
-    from engine.laws.nrot_bond import NRotBondPrms
-    from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
-    classes = {name: getattr(laws, name) for name in laws.__all__
-               if name.endswith("Prms")}
-    for c in (BrittleBeamPrms, NRotBondPrms, NRotElasticTriMeshPrms):
-        classes[c.__name__] = c
-    return classes
-
-
 def _prms_json(prms) -> str:
     return json.dumps({"class": type(prms).__name__, "fields": dataclasses.asdict(prms)})
-
-
-def _all_groups(sim):
-    return sim.wall_groups + sim.pair_groups + sim.bond_groups + sim.body_groups + \
-        sim.damping_groups
 
 
 def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict | None = None):
@@ -107,20 +92,21 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
         for a, v in zip(("id1", "id2", "tag"), sim.connections):
             c.create_dataset(a, data=v)
         gg = f.create_group("groups")
-        for k, grp in enumerate(_all_groups(sim)):
-            prms = grp.prms if hasattr(grp, "prms") else grp
+        for k, grp in enumerate(sim.all_groups()):
+            prms = prms_of(grp)
             g = gg.create_group(f"{k:03d}")
             g.attrs["prms"] = _prms_json(prms)
             g.attrs["excluders"] = json.dumps([e.name for e in getattr(grp, "excluders", [])])
             if grp is prms:
                 continue
             scalars = {}
+            slot_fields = getattr(grp, "slot_fields", {})
             for a, v in vars(grp).items():
                 if a in SKIP_FIELDS:
                     continue
                 if isinstance(v, np.ndarray):
                     data = np.where(v >= 0, ids[np.clip(v, 0, max(p.n - 1, 0))], -1) \
-                        if a in SLOT_FIELDS and p.n else v
+                        if a in slot_fields and p.n else v
                     _dataset(g, a, data)
                 elif v is None or isinstance(v, (bool, int, float, str)):
                     scalars[a] = v
@@ -219,11 +205,9 @@ def _load(f, path, scenario):
         if getattr(p, field).shape[0] != n:
             raise CheckpointError(f"{path}: particles/{field} has {getattr(p, field).shape[0]} "
                                   f"rows, expected {n}")
-    slot_of = {int(i): k for k, i in enumerate(p.id)}
 
     def to_slots(a):
-        return np.array([slot_of.get(int(i), -1) if i >= 0 else -1 for i in a], dtype=np.int64) \
-            if a.shape[0] < 64 else _vector_slots(p.id, a)
+        return slots_of_ids(p.id, a)
 
     for k in sorted(f["walls"]):
         g = f["walls"][k]
@@ -239,7 +223,7 @@ def _load(f, path, scenario):
             setattr(m, a, np.array(g[a][()]))
         add_mesh(sim, m)
     conn = (f["connections/id1"][()], f["connections/id2"][()], f["connections/tag"][()])
-    classes = _prms_classes()
+    classes = prms_classes()
     sim.connections = tuple(np.zeros(0, np.int64) for _ in range(3))  # bond groups: see below
     saved_groups = []
     for k in sorted(f["groups"]):
@@ -257,15 +241,15 @@ def _load(f, path, scenario):
             grp.excluders.append(sim.group(name))
         if grp is getattr(grp, "prms", None) or not hasattr(grp, "prms"):
             continue
+        slot_fields = getattr(grp, "slot_fields", {})
         for a in g:
             v = g[a][()]
-            setattr(grp, a, to_slots(v) if a in SLOT_FIELDS else np.ascontiguousarray(v))
+            setattr(grp, a, to_slots(v) if a in slot_fields else np.ascontiguousarray(v))
         for a, v in json.loads(g.attrs.get("scalars", "{}")).items():
             setattr(grp, a, v)
     nb = sim.neighbours
     nb.pair_i = to_slots(f["neighbours/pair_id1"][()])
     nb.pair_j = to_slots(f["neighbours/pair_id2"][()])
-    from engine.neighbours import pair_keys
     nb.keys = pair_keys(nb.pair_i, nb.pair_j, p.id)
     nb.n_builds = int(nba["n_builds"])
     for k in sorted(f["loaders"]):
@@ -294,14 +278,6 @@ def _load(f, path, scenario):
     # number of ranks reuses it, so it continues bit for bit
     sim.saved_decomposition_json = str(f.attrs.get("decomposition", "")) or None
     return sim
-
-
-def _vector_slots(ids_sorted: np.ndarray, wanted: np.ndarray) -> np.ndarray:
-    where = np.searchsorted(ids_sorted, wanted)
-    where = np.clip(where, 0, max(ids_sorted.shape[0] - 1, 0))
-    ok = (wanted >= 0) & (ids_sorted[where] == wanted) if ids_sorted.shape[0] else \
-        np.zeros(wanted.shape, bool)
-    return np.where(ok, where, -1).astype(np.int64)
 
 
 def load_newest_valid(paths, scenario: str | None = None):

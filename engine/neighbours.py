@@ -160,6 +160,26 @@ def id_keys(id1: np.ndarray, id2: np.ndarray) -> np.ndarray:
     return np.minimum(id1, id2) * ID_LIMIT + np.maximum(id1, id2)
 
 
+def slots_of_ids(ids: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """Slots (indices into ``ids``, which may be in any order) of the particle ids ``wanted``;
+    -1 where an id is not there."""
+    wanted = np.asarray(wanted, np.int64)
+    if not ids.shape[0]:
+        return np.full(wanted.shape, -1, np.int64)
+    order = np.argsort(ids, kind="stable")
+    sorted_ids = ids[order]
+    where = np.minimum(np.searchsorted(sorted_ids, wanted), ids.shape[0] - 1)
+    return np.where(sorted_ids[where] == wanted, order[where], -1).astype(np.int64)
+
+
+def min_image_rows(d: np.ndarray, domain) -> np.ndarray:
+    """Separation vectors (rows) under the periodic-x minimum image, in place; returns ``d``."""
+    if domain.periodic_x:
+        lx = domain.length_x
+        d[:, 0] -= lx * np.floor(d[:, 0] / lx + 0.5)
+    return d
+
+
 @njit(cache=True, error_model="numpy")
 def remap_rows(old_keys, old_rows, new_keys, new_rows):
     """Copy each history row of old_rows to the new pair with the same key; others stay zero."""

@@ -19,6 +19,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from engine.laws import law_of
+from engine.neighbours import min_image_rows
+from engine.pairs import prms_of
+
 
 @dataclass(frozen=True)
 class Schedule:
@@ -67,8 +71,7 @@ def kinetic_energy(sim, part: str = "total") -> float:
     lo, hi, check = sim.inner_bounds()
     lin, rot = _kinetic(p.pos[:n], p.vel[:n], p.mass[:n], p.angvel[:n], p.inertia[:n], lo, hi,
                         check, sim.rotational and part != "linear")
-    if sim.comm is not None:
-        lin, rot = sim.reduce_sum(np.array([lin, rot]))
+    lin, rot = sim.reduce_sum(np.array([lin, rot]))
     if part == "linear":
         return lin
     if part == "rot":
@@ -83,43 +86,40 @@ PARTICLE_SCALARS = {
 }
 
 
+def _count(sim, s1, s2, where=None) -> float:
+    """How many of the pairs (slots s1, s2) there are [where ``where``], each counted once over
+    the ranks."""
+    mine = sim.counted_here(s1, s2)
+    n = s1[mine].shape[0] if where is None else int(where[mine].sum())
+    return float(sim.reduce_sum(n))
+
+
 def interaction_count(sim, group) -> float:
-    """ESyS "count": bonds in a bond group; interactions (Verlet pairs not excluded) in an
-    elastic group; touching pairs in a frictional group."""
-    parallel = sim.comm is not None
-    if hasattr(group, "n") and group.category == "bond":
-        if parallel:
-            return float(sim.reduce_sum(int(sim.owned_first(group.s1, group.s2).sum())))
-        return float(group.n)
-    if hasattr(group, "keys") and getattr(group.prms, "history_width", 1) == 0:
-        if parallel:
-            return float(sim.reduce_sum(int(sim.owned_first(group.pi, group.pj).sum())))
-        return float(group.keys.shape[0])
-    if hasattr(group, "pi"):
+    """ESyS "count", as the group's law declares it (engine/laws/registry.py): bonds left in a
+    bond group, the interactions of an elastic group (its Verlet pairs), the touching pairs of
+    a frictional one."""
+    what = law_of(prms_of(group)).count
+    if what == "bonds":
+        return _count(sim, group.s1, group.s2)
+    if what == "interactions":
+        return _count(sim, group.pi, group.pj)
+    if what == "touching":
         p = sim.particles
-        d = p.pos[group.pi] - p.pos[group.pj]
-        if sim.domain.periodic_x:
-            lx = sim.domain.length_x
-            d[:, 0] -= lx * np.floor(d[:, 0] / lx + 0.5)
+        d = min_image_rows(p.pos[group.pi] - p.pos[group.pj], sim.domain)
         rs = p.rad[group.pi] + p.rad[group.pj]
-        touching = (d ** 2).sum(axis=1) < rs * rs
-        if parallel:
-            return float(sim.reduce_sum(int((touching & sim.owned_first(group.pi,
-                                                                        group.pj)).sum())))
-        return float(touching.sum())
+        return _count(sim, group.pi, group.pj, (d ** 2).sum(axis=1) < rs * rs)
     raise ValueError(f"interaction group {group.name!r} has no field 'count'")
 
 
 def interaction_potential_energy(sim, group) -> float:
-    if group.category == "bond":
-        if sim.comm is None:
-            return group.potential_energy()
-        mine = sim.owned_first(group.s1, group.s2)
-        counted = types.SimpleNamespace(n=int(mine.sum()), const=group.const[mine],
-                                        state=group.state[mine])
-        return float(sim.reduce_sum(group.prms.potential_energy(counted)))
-    raise ValueError(f"interaction group {group.name!r}: field 'potential_energy' is only "
-                     f"available for bonded groups")
+    """ESyS "potential_energy" of a bonded group: the law's, over the bonds counted here."""
+    if group.category != "bond":
+        raise ValueError(f"interaction group {group.name!r}: field 'potential_energy' is only "
+                         f"available for bonded groups")
+    mine = sim.counted_here(group.s1, group.s2)
+    counted = types.SimpleNamespace(n=group.s1[mine].shape[0], const=group.const[mine],
+                                    state=group.state[mine])
+    return float(sim.reduce_sum(group.prms.potential_energy(counted)))
 
 
 INTERACTION_SCALARS = {
@@ -167,9 +167,7 @@ def discharge(sim, level: float) -> np.ndarray:
     """(number, mass) of particles below y = level, plus those removed from the domain."""
     p, n = sim.particles, sim.n_owned
     below = p.pos[:n, 1] < level
-    local = np.array([float(below.sum()), float(p.mass[:n][below].sum())])
-    if sim.comm is not None:
-        local = sim.reduce_sum(local)
+    local = sim.reduce_sum(np.array([float(below.sum()), float(p.mass[:n][below].sum())]))
     return np.array([local[0] + sim.n_removed, local[1] + sim.removed_mass])
 
 
@@ -192,7 +190,7 @@ class Saver:
 
     def on_step(self, sim) -> None:
         # on several ranks every rank evaluates (the sums are collective), the root writes
-        if (self.sink is not None or sim.comm is not None) and self.schedule.due(sim.step):
+        if (self.sink is not None or sim.n_ranks > 1) and self.schedule.due(sim.step):
             value = self.quantity(sim)
             if self.sink is not None and sim.is_root:
                 self.sink.write(sim.step, value)

@@ -19,87 +19,19 @@ import numpy as np
 from engine.bonds import BondGroup
 from engine.domain import Domain
 from engine.integrate import integrate_rotation, integrate_translation, zero_rows
-from engine.laws.base import Context
-from engine.laws.bonded_wall import BondedWallGroup, NRotBondedWallPrms
-from engine.laws.brittle_beam import BrittleBeamPrms
-from engine.laws.damping import LinDampingPrms, RotDampingPrms
-from engine.laws.elastic_wall import ElasticWallGroup, NRotElasticWallPrms
-from engine.laws.gravity import GravityPrms
-from engine.laws.nrot_bond import NRotBondPrms
-from engine.laws.nrot_elastic import NRotElasticPrms
-from engine.laws.nrot_friction import NRotFrictionPrms
-from engine.laws.rot_elastic import RotElasticPrms
-from engine.laws.rot_friction import FrictionPrms, RotFrictionPrms
-from engine.neighbours import ID_LIMIT, NeighbourList, remap_rows, wrap_periodic_x
+from engine.laws import CATEGORIES, Context, law_of
+from engine.neighbours import ID_LIMIT, NeighbourList, wrap_periodic_x
+from engine.pairs import PairGroup, prms_of
 from engine.particles import PARTICLE_TYPES, Particles
 
-PAIR_LAWS = (NRotElasticPrms, NRotFrictionPrms, RotElasticPrms, FrictionPrms, RotFrictionPrms)
-ROTATIONAL_ONLY = (RotElasticPrms, FrictionPrms, RotFrictionPrms, RotDampingPrms,
-                   BrittleBeamPrms)
-BOND_LAWS = (NRotBondPrms, BrittleBeamPrms)
-BODY_LAWS = (GravityPrms,)
-DAMPING_LAWS = (LinDampingPrms, RotDampingPrms)
-WALL_LAWS = (NRotElasticWallPrms, NRotBondedWallPrms)
+
+def _itself(prms, sim):
+    """Body and damping laws are their own interaction group."""
+    return prms
 
 
-class PairGroup:
-    """A pair law acting on the shared Verlet list, with its per-pair history rows.
-
-    Interaction groups share one protocol: ``name``, ``category`` (the force-order category:
-    "wall", "pair" or "bond"), ``on_rebuild(sim, old_keys)`` after every neighbour rebuild and
-    ``apply(sim)`` in the force pass. A parameter record with a ``make_group(sim)`` method plugs a
-    new kind of group in without touching this file.
-
-    With exclusions (ESyS createExclusion) the group skips the pairs that are bonded in the
-    excluding groups; a pair whose bond breaks is admitted at once if it is in the Verlet list.
-    """
-
-    category = "pair"
-
-    def __init__(self, prms):
-        self.prms = prms
-        self.name = prms.name
-        self.excluders: list = []
-        self.pi = np.zeros(0, np.int64)
-        self.pj = np.zeros(0, np.int64)
-        self.keys = np.zeros(0, np.int64)
-        self.history = np.zeros((0, prms.history_width))
-
-    def _select(self, sim):
-        nb = sim.neighbours
-        if not self.excluders:
-            return nb.pair_i, nb.pair_j, nb.keys
-        excluded = np.concatenate([g.keys() for g in self.excluders])
-        keep = ~np.isin(nb.keys, excluded)
-        return nb.pair_i[keep], nb.pair_j[keep], nb.keys[keep]
-
-    def on_rebuild(self, sim, old_keys) -> None:
-        pi, pj, keys = self._select(sim)
-        new = np.zeros((keys.shape[0], self.history.shape[1]))
-        if self.history.shape[1] and self.keys.shape[0]:
-            remap_rows(self.keys, self.history, keys, new)
-        self.pi, self.pj, self.keys, self.history = pi, pj, keys, new
-
-    def admit(self, sim, keys: np.ndarray) -> None:
-        """Pairs released by broken bonds join the group (those in the Verlet list): appended
-        on one process; on several ranks inserted in key order, so that a rank's pair order
-        depends only on the set of pairs (what a resume rebuilds)."""
-        nb = sim.neighbours
-        sel = np.isin(nb.keys, keys) & ~np.isin(nb.keys, self.keys)
-        if not sel.any():
-            return
-        self.pi = np.concatenate([self.pi, nb.pair_i[sel]])
-        self.pj = np.concatenate([self.pj, nb.pair_j[sel]])
-        self.keys = np.concatenate([self.keys, nb.keys[sel]])
-        self.history = np.concatenate(
-            [self.history, np.zeros((int(sel.sum()), self.history.shape[1]))])
-        if sim.comm is not None:
-            order = np.argsort(self.keys, kind="stable")
-            self.pi, self.pj, self.keys = self.pi[order], self.pj[order], self.keys[order]
-            self.history = np.ascontiguousarray(self.history[order])
-
-    def apply(self, sim) -> None:
-        self.prms.apply(sim.particles, self.pi, self.pj, self.history, sim.ctx)
+#: how a law's group is built when its registration does not say (engine/laws/registry.py)
+DEFAULT_GROUPS = {"pair": PairGroup, "bond": BondGroup, "body": _itself, "damping": _itself}
 
 
 class Simulation:
@@ -111,6 +43,9 @@ class Simulation:
 
     #: the MPI communicator of a parallel run; None on one process
     comm = None
+    #: pair lists are kept in key order (on MPI ranks, so that a rank's order depends only on
+    #: the set of pairs); on one process admitted pairs are appended
+    pairs_in_key_order = False
 
     def __init__(self, domain: Domain, grid_spacing: float, verlet_dist: float, dt: float,
                  particle_type: str = "NRotSphere"):
@@ -160,15 +95,30 @@ class Simulation:
     def is_root(self) -> bool:
         return True
 
+    @property
+    def n_ranks(self) -> int:
+        """MPI ranks this simulation is split over (1: one process)."""
+        return 1
+
     def reduce_sum(self, value):
         """Sum of ``value`` over the ranks (identity on one process)."""
         return value
 
-    def owned_first(self, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
-        """Mask of the pairs (slots s1, s2) this process counts: the particle with the smaller
-        id is owned here (every pair is counted on exactly one rank)."""
-        ids = self.particles.id
-        return np.where(ids[s1] < ids[s2], s1, s2) < self.n_owned
+    def counted_here(self, s1: np.ndarray, s2: np.ndarray):
+        """Index of the pairs (slots s1, s2) this process counts in totals, so that every pair
+        is counted once over the ranks: all of them on one process."""
+        return slice(None)
+
+    def global_simulation(self):
+        """The whole state as one serial Simulation (on rank 0; None on the other ranks):
+        this simulation itself on one process. Collective on ranks."""
+        return self
+
+    def gather_particles(self, fields) -> tuple[dict, np.ndarray]:
+        """``{field: array}`` of the whole simulation in id order and the mask of the
+        particles inside the domain, on every rank (collective on ranks)."""
+        p = self.particles
+        return {f: getattr(p, f) for f in fields}, self.inner_mask()
 
     # ---------------------------------------------------------------- building
     @property
@@ -233,15 +183,21 @@ class Simulation:
             raise ValueError(f"no wall named {name!r} (walls: {', '.join(self.walls) or 'none'})") \
                 from None
 
+    def groups_of(self, category: str) -> list:
+        """The groups of one force-pass category ("wall", "body", "pair", "bond", "damping"),
+        in the order they act."""
+        return getattr(self, f"{category}_groups")
+
+    def all_groups(self) -> list:
+        """Every interaction group, in force-pass order."""
+        return [g for c in CATEGORIES for g in self.groups_of(c)]
+
     def _group_names(self):
-        for g in (self.pair_groups + self.wall_groups + self.bond_groups + self.body_groups
-                  + self.damping_groups):
-            yield g.name
+        return [g.name for g in self.all_groups()]
 
     def group(self, name: str):
         """The interaction group called ``name``."""
-        for g in (self.pair_groups + self.wall_groups + self.bond_groups + self.body_groups
-                  + self.damping_groups):
+        for g in self.all_groups():
             if g.name == name:
                 return g
         raise ValueError(f"no interaction group named {name!r} (groups: "
@@ -255,54 +211,28 @@ class Simulation:
                          f"{', '.join(g.name for g in self.wall_groups) or 'none'})")
 
     def add_interaction(self, prms):
-        """Create an interaction group from a *Prms record; returns the group."""
+        """Create an interaction group from a *Prms record (any law registered in
+        engine/laws/registry.py); returns the group."""
+        rec = law_of(prms)
         if prms.name in set(self._group_names()):
             raise ValueError(f"an interaction group named {prms.name!r} already exists")
-        if isinstance(prms, ROTATIONAL_ONLY) and not self.rotational:
-            raise ValueError(f"{type(prms).__name__} needs particleType='RotSphere', "
+        if rec.rotational_only and not self.rotational:
+            raise ValueError(f"{rec.name} needs particleType='RotSphere', "
                              f"this simulation has {self.particle_type!r}")
-        if isinstance(prms, PAIR_LAWS):
-            g = PairGroup(prms)
-            g.history = np.zeros((self.neighbours.n_pairs, prms.history_width))
-            self.pair_groups.append(g)
-        elif isinstance(prms, BOND_LAWS):
-            id1, id2, tag = self.connections
-            sel = tag == prms.tag
-            g = BondGroup(prms, self, id1[sel], id2[sel])
-            self.bond_groups.append(g)
-        elif isinstance(prms, NRotElasticWallPrms):
-            g = ElasticWallGroup(prms, self.wall(prms.wallName))
-            g.on_rebuild(self, None)
-            self.wall_groups.append(g)
-        elif isinstance(prms, NRotBondedWallPrms):
-            g = BondedWallGroup(prms, self.wall(prms.wallName), self.particles)
-            g.on_rebuild(self, None)
-            self.wall_groups.append(g)
-        elif hasattr(prms, "make_group"):
-            g = prms.make_group(self)
-            lists = {"wall": self.wall_groups, "pair": self.pair_groups,
-                     "bond": self.bond_groups}
-            if g.category not in lists:
-                raise ValueError(f"{type(prms).__name__}: unknown group category {g.category!r}")
-            lists[g.category].append(g)
-            if g.category == "wall":
-                g.on_rebuild(self, None)  # as ESyS, wall groups find their candidates at once
-        elif isinstance(prms, BODY_LAWS):
-            g = prms
-            self.body_groups.append(g)
-        elif isinstance(prms, DAMPING_LAWS):
-            for other in self.damping_groups:
-                if type(other) is type(prms):
-                    raise ValueError(f"only one {type(prms).__name__} group is allowed (ESyS "
-                                     f"would silently ignore {prms.name!r}); "
-                                     f"{other.name!r} exists")
-            g = prms
-            self.damping_groups.append(g)
-            self.damping_groups.sort(key=lambda d: 0 if isinstance(d, LinDampingPrms) else 1)
-        else:
-            raise ValueError(f"unsupported interaction parameters {type(prms).__name__}")
-        for groups in (self.pair_groups, self.wall_groups, self.bond_groups, self.body_groups):
-            groups.sort(key=lambda grp: grp.name)
+        groups = self.groups_of(rec.category)
+        if rec.single:
+            for other in groups:
+                if type(prms_of(other)) is type(prms):
+                    raise ValueError(f"only one {rec.name} group is allowed (ESyS would "
+                                     f"silently ignore {prms.name!r}); {other.name!r} exists")
+        g = (rec.group or DEFAULT_GROUPS[rec.category])(prms, self)
+        if getattr(g, "category", rec.category) != rec.category:
+            raise ValueError(f"{rec.name}: its group says category {g.category!r}, its "
+                             f"registration {rec.category!r}")
+        groups.append(g)
+        if rec.category == "wall":
+            g.on_rebuild(self, None)  # as ESyS, wall groups find their candidates at once
+        groups.sort(key=lambda grp: (law_of(prms_of(grp)).order, grp.name))
         return g
 
     def add_connections(self, id1, id2, tag) -> int:
@@ -333,7 +263,7 @@ class Simulation:
         if not isinstance(g2, PairGroup):
             raise ValueError(f"createExclusion: {name2!r} must be an unbonded pair group "
                              f"(got {type(g2).__name__})")
-        if not hasattr(g1, "keys"):
+        if not hasattr(g1, "pair_keys"):
             raise ValueError(f"createExclusion: {name1!r} must be a bonded or pair group")
         g2.excluders.append(g1)
         if self._started:
@@ -367,10 +297,13 @@ class Simulation:
     def apply_force_to_wall(self, group_name: str, force) -> None:
         """ESyS applyForceToWall: servo the group's wall so the particles push back ``force``."""
         g = self.wall_group(group_name)
+        if not hasattr(g, "servo"):
+            raise ValueError(f"applyForceToWall: {prms_of(g).__class__.__name__} group "
+                             f"{group_name!r} cannot be servoed")
         if self._needs_rebuild:
             self._rebuild()
         before = g.wall.origin.copy()
-        g.servo(self.particles, np.asarray(force, np.float64).reshape(3), self.ctx)
+        g.servo(self, np.asarray(force, np.float64).reshape(3))
         g.wall.velocity = (g.wall.origin - before) / self.dt
 
     # ---------------------------------------------------------------- stepping
@@ -397,9 +330,13 @@ class Simulation:
         for g in self.bond_groups:
             keys = g.update(self)
             if keys.shape[0]:
+                self._bonds_broken(g, keys)
                 for pg in self.pair_groups:
                     if isinstance(pg, PairGroup) and g in pg.excluders:
                         pg.admit(self, keys)
+
+    def _bonds_broken(self, group, keys) -> None:
+        """Hook after ``group`` lost the bonds of ``keys`` (ranks count them)."""
 
     def compute_forces(self) -> None:
         p = self.particles

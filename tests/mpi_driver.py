@@ -103,7 +103,13 @@ def elastic2d():
     return sim
 
 
-EXTRA = {"mixed_rot": mixed_rot, "elastic2d": elastic2d}
+def plugin_walton_braun():
+    """A law registered by the tests themselves (tests/plugin_law.py)."""
+    import plugin_law
+    return plugin_law.build()
+
+
+EXTRA = {"mixed_rot": mixed_rot, "elastic2d": elastic2d, "plugin_walton_braun": plugin_walton_braun}
 
 
 class Recorder:
@@ -167,8 +173,8 @@ def main() -> None:
                 trace.append(g.particles.pos.copy() if g.particles.n == sim_n0 else
                              np.full((sim_n0, 3), np.nan))
         if sim.bond_groups:
-            n = sum(sim.reduce_sum(int(sim.owned_first(b.s1, b.s2).sum()))
-                    if sim.comm is not None else b.n for b in sim.bond_groups)
+            n = sum(sim.reduce_sum(b.s1[sim.counted_here(b.s1, b.s2)].shape[0])
+                    for b in sim.bond_groups)
             bond_counts.append(n)
     if os.environ.get("DRIVER_DEBUG") and sim.comm is not None:
         print(f"rank {sim.rank}: owned {sim.n_owned} local {sim.particles.n} dims "

@@ -19,21 +19,7 @@ from engine.compat.fieldsavers import (
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
 from engine.compat.vec import BoundingBox, Vec3
 from engine.domain import Domain
-from engine.laws import (
-    FrictionPrms,
-    GravityPrms,
-    LinDampingPrms,
-    NRotBondedWallPrms,
-    NRotElasticPrms,
-    NRotElasticWallPrms,
-    NRotFrictionPrms,
-    RotDampingPrms,
-    RotElasticPrms,
-    RotFrictionPrms,
-)
-from engine.laws.brittle_beam import BrittleBeamPrms
-from engine.laws.nrot_bond import NRotBondPrms
-from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
+from engine.laws import LAWS, prms_classes
 from engine.mesh import add_mesh, read_msh
 from engine.particles import PARTICLE_TYPES
 from engine.simulation import Simulation
@@ -161,7 +147,7 @@ class _RestartCheckPointer:
             for s in sim.savers:
                 if hasattr(getattr(s, "sink", None), "_fh"):
                     s.sink._fh.flush()
-            whole = sim.global_simulation() if sim.comm is not None else sim
+            whole = sim.global_simulation()
             if whole is not None:
                 save_checkpoint(whole, f"{self.prms.fileNamePrefix}_t={sim.step}.h5")
 
@@ -174,11 +160,6 @@ class Runnable:
 
     def run(self):
         pass
-
-
-_PAIR_PRMS = (NRotElasticPrms, NRotFrictionPrms, RotElasticPrms, FrictionPrms, RotFrictionPrms,
-              GravityPrms, LinDampingPrms, RotDampingPrms, NRotElasticWallPrms,
-              NRotBondedWallPrms, NRotBondPrms, BrittleBeamPrms)
 
 
 class LsmMpi:
@@ -203,6 +184,7 @@ class LsmMpi:
         self._domain = None
         self._sim: Simulation | None = None
         self._pending: list = []
+        self._split = False          # split over the MPI ranks (done before the first step)
 
     # ----------------------------------------------------------- configuration
     def initNeighbourSearch(self, particleType, gridSpacing, verletDist):
@@ -291,7 +273,8 @@ class LsmMpi:
         launched with ``mpiexec -n N`` (N ranks, whatever numWorkerProcesses says;
         mpiDimList, if given, must fit N)."""
         sim = self._engine()
-        if sim.comm is None:
+        if not self._split:
+            self._split = True
             from engine.parallel import make_parallel, world
             comm = world()
             if comm is not None:
@@ -310,23 +293,13 @@ class LsmMpi:
 
     def _particles(self):
         """(particle arrays in id order, inner mask) of the whole simulation, on every rank."""
-        sim = self._engine()
-        p = sim.particles
-        fields = ("id", "pos", "rad", "mass", "tag", "vel", "pos0", "force", "angvel", "quat")
-        if sim.comm is None:
-            return {f: getattr(p, f) for f in fields}, sim.inner_mask()
-        n = sim.n_owned
-        inner = sim.inner_mask()[:n]
-        parts = sim.comm.allgather(({f: getattr(p, f)[:n] for f in fields}, inner))
-        ids = np.concatenate([d["id"] for d, _ in parts])
-        order = np.argsort(ids, kind="stable")
-        whole = {f: np.concatenate([d[f] for d, _ in parts])[order] for f in fields}
-        return whole, np.concatenate([m for _, m in parts])[order]
+        return self._engine().gather_particles(
+            ("id", "pos", "rad", "mass", "tag", "vel", "pos0", "force", "angvel", "quat"))
 
     def _flush(self):
         ps = self._pending
         self._pending = []
-        if self._sim.comm is not None:
+        if self._sim.n_ranks > 1:
             raise ValueError("particles cannot be created after the run has started on "
                              "several MPI ranks")
         rot = self._sim.rotational
@@ -361,9 +334,7 @@ class LsmMpi:
 
     def getNumParticles(self):
         sim = self._engine()
-        if sim.comm is not None:
-            return int(sim.reduce_sum(int(sim.inner_mask()[:sim.n_owned].sum())))
-        return int(sim.inner_mask().sum())
+        return int(sim.reduce_sum(int(sim.inner_mask()[:sim.n_owned].sum())))
 
     def getParticleList(self):
         """Copies of the particles inside the domain, in id order (ESyS: grid-cell order);
@@ -411,7 +382,8 @@ class LsmMpi:
                                 _vec(normal, f"createWall {name!r} normal"))
 
     def createInteractionGroup(self, prms):
-        if not isinstance(prms, _PAIR_PRMS) and not hasattr(prms, "make_group"):
+        rec = LAWS.get(type(prms).__name__)
+        if rec is None or rec.prms is not type(prms):
             raise unsupported(f"createInteractionGroup({type(prms).__name__})")
         return self._engine().add_interaction(prms)
 
@@ -531,9 +503,9 @@ class LsmMpi:
         raise unsupported(f"LsmMpi.{name}")
 
 
-# ESyS names that exist in esys.lsm but that dembatch does not implement yet: using one fails
-# with a one-line UnsupportedEsysCall naming it.
-UNSUPPORTED_NAMES = (
+# ESyS names that exist in esys.lsm; those that no registered law provides (and no class here)
+# fail with a one-line UnsupportedEsysCall naming them.
+_ESYS_PRMS_NAMES = (
     "RotBondPrms", "RotThermBondPrms", "CappedNRotBondPrms",
     "NRotBondedTriMeshPrms", "NRotElasticMesh2DPrms",
     "ParticleVectorFieldSaverPrms", "InteractionVectorFieldSaverPrms",
@@ -544,6 +516,7 @@ UNSUPPORTED_NAMES = (
     "TaggedElasticWallPrms", "RotThermElasticPrms", "RotThermFrictionPrms", "SphereBodyPrms",
     "ElasticSphereBodyPrms", "MeshTagPrms",
 )
+UNSUPPORTED_NAMES = tuple(n for n in _ESYS_PRMS_NAMES if n not in LAWS)
 
 
 def _make_unsupported(name: str):
@@ -556,13 +529,11 @@ def _make_unsupported(name: str):
 
 _unsupported = {n: _make_unsupported(n) for n in UNSUPPORTED_NAMES}
 globals().update(_unsupported)
+globals().update(prms_classes())    # every registered law, by its ESyS name
 
 __all__ = [
     "LsmMpi", "NRotSphere", "RotSphere", "SimpleSphere", "Runnable", "CheckPointPrms",
-    "NRotElasticPrms", "NRotFrictionPrms", "RotElasticPrms", "FrictionPrms", "RotFrictionPrms",
-    "GravityPrms", "LinDampingPrms", "RotDampingPrms", "NRotElasticWallPrms",
-    "NRotBondedWallPrms", "Vec3", "BoundingBox", "UnsupportedEsysCall", "NRotBondPrms",
-    "BrittleBeamPrms", "ParticleScalarFieldSaverPrms", "InteractionScalarFieldSaverPrms",
-    "WallVectorFieldSaverPrms", "NRotElasticTriMeshPrms", "RestartCheckPointPrms",
-    *UNSUPPORTED_NAMES,
+    "Vec3", "BoundingBox", "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms",
+    "InteractionScalarFieldSaverPrms", "WallVectorFieldSaverPrms", "RestartCheckPointPrms",
+    *prms_classes(), *UNSUPPORTED_NAMES,
 ]

@@ -66,10 +66,9 @@ class TextSnapshotter:
 
     def on_step(self, sim) -> None:
         if self.prms.is_save_step(sim.step):
-            if sim.comm is not None:          # several ranks: the whole state, from rank 0
-                sim = sim.global_simulation()
-                if sim is None:
-                    return
+            sim = sim.global_simulation()     # several ranks: the whole state, on rank 0
+            if sim is None:
+                return
             write_snapshot(sim, self.prms.fileNamePrefix, sim.step, self._num_steps())
 
 

@@ -15,13 +15,16 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_name, check_positive
+from engine.laws.base import check_name, check_positive
 from engine.laws.elastic_wall import (
     elastic_wall_forces,
     elastic_wall_response,
+    move_origin,
+    servo_direction,
     wall_candidates,
     wall_stiffness,
 )
+from engine.laws.registry import law
 
 BOND_PI = 3.1415926536
 
@@ -38,44 +41,85 @@ def bonded_wall_forces(pos, pos0, rad, slots, origin, origin0, k, two_d, force, 
 
 
 @njit(cache=True, error_model="numpy")
-def bonded_wall_response(pos, pos0, rad, slots, origin, origin0, k, two_d):
-    """(sum of k_b, total force of the bonds on the particles)."""
-    stiff = 0.0
-    fout = np.zeros(3)
+def bonded_wall_response(pos, pos0, rad, slots, cand, origin, origin0, normal, k, two_d):
+    """[sum of k_b, sum of the touching elastic k_eff, force of the bonds on the particles
+    (x, y, z), elastic force on the other candidates (x, y, z)]: what the servo needs of this
+    rank's particles."""
+    out = np.zeros(8)
     for c in range(slots.shape[0]):
         p = slots[c]
         ke = wall_stiffness(k, rad[p], two_d, BOND_PI)
-        stiff += ke
+        out[0] += ke
         for a in range(3):
-            fout[a] += -ke * ((pos[p, a] - pos0[p, a]) - (origin[a] - origin0[a]))
-    return stiff, fout
+            out[2 + a] += -ke * ((pos[p, a] - pos0[p, a]) - (origin[a] - origin0[a]))
+    elastic = elastic_wall_response(pos, rad, cand, origin, normal, k, two_d)
+    out[1] = elastic[0]
+    for a in range(3):
+        out[5 + a] = elastic[1 + a]
+    return out
 
 
-@njit(cache=True, error_model="numpy")
-def servo_bonded_wall(pos, pos0, rad, slots, cand, origin, origin0, normal, k, two_d, target):
-    """ESyS applyForceToWall on a bonded wall group: K = sum of bond stiffnesses plus touching
-    elastic ones, computed once; then at most 10 moves of (target + F_g) . F^ / K along F^,
-    stopping once a move is no longer than 1e-5. Moves ``origin`` in place."""
-    fmag = np.sqrt(target[0] ** 2 + target[1] ** 2 + target[2] ** 2)
-    if fmag == 0.0:
-        return
-    fh = target / fmag
-    kb, _ = bonded_wall_response(pos, pos0, rad, slots, origin, origin0, k, two_d)
-    ke, _ = elastic_wall_response(pos, rad, cand, origin, normal, k, two_d)
-    stiff = kb + ke
-    for _ in range(10):
-        _, fb = bonded_wall_response(pos, pos0, rad, slots, origin, origin0, k, two_d)
-        _, fe = elastic_wall_response(pos, rad, cand, origin, normal, k, two_d)
-        push = (fb[0] + fe[0]) * fh[0] + (fb[1] + fe[1]) * fh[1] + (fb[2] + fe[2]) * fh[2]
-        step = (fmag - push) / stiff if stiff > 0.0 else 1e-5
-        for a in range(3):
-            origin[a] += step * fh[a]
-        if abs(step) <= 1e-5:
-            break
+class BondedWallGroup:
+    """A bonded wall group: the wall, the ids bonded to it, their slots and the elastic
+    candidates among the other particles."""
+
+    category = "wall"
+    #: particle-slot arrays (each with the arrays that run parallel to it); engine/pairs.py
+    slot_fields = {"candidates": (), "slots": ()}
+
+    def __init__(self, prms, sim):
+        particles = sim.particles
+        self.prms = prms
+        self.name = prms.name
+        self.wall = sim.wall(prms.wallName)
+        self.bonded_ids = np.sort(particles.id[particles.tag == prms.particleTag])
+        self.slots = np.zeros(0, np.int64)
+        self.candidates = np.zeros(0, np.int64)
+
+    def on_rebuild(self, sim, old_keys) -> None:
+        """Re-find the bonded ids' slots (those that left the domain drop out) and the elastic
+        candidates among the other particles."""
+        p, grid_spacing, n = sim.particles, sim.neighbours.grid_spacing, sim.n_owned
+        bonded = np.isin(p.id[:n], self.bonded_ids)
+        self.slots = np.flatnonzero(bonded).astype(np.int64)
+        self.candidates = wall_candidates(p.pos[:n], self.wall.origin, self.wall.normal,
+                                          grid_spacing, bonded)
+
+    def apply(self, sim) -> None:
+        p, ctx = sim.particles, sim.ctx
+        w = self.wall
+        bonded_wall_forces(p.pos, p.pos0, p.rad, self.slots, w.origin, w.origin0,
+                           self.prms.normalK, ctx.two_d, p.force, w.force)
+        elastic_wall_forces(p.pos, p.rad, self.candidates, w.origin, w.normal, self.prms.normalK,
+                            ctx.two_d, p.force, w.force)
+
+    def servo(self, sim, target) -> None:
+        """ESyS applyForceToWall on a bonded wall group: K = sum of bond stiffnesses plus
+        touching elastic ones (over the ranks), computed once; then at most 10 moves of
+        (target + F_g) . F^ / K along F^, stopping once a move is no longer than 1e-5."""
+        fmag, fh = servo_direction(target)
+        if fmag == 0.0:
+            return
+        p, w, k, two_d = sim.particles, self.wall, self.prms.normalK, sim.domain.two_d
+        origin, stiff = w.origin, None
+        for _ in range(10):
+            kb, ke, b0, b1, b2, e0, e1, e2 = sim.reduce_sum(bonded_wall_response(
+                p.pos, p.pos0, p.rad, self.slots, self.candidates, origin, w.origin0, w.normal,
+                k, two_d)).tolist()
+            if stiff is None:
+                stiff = kb + ke
+            push = (b0 + e0) * fh[0] + (b1 + e1) * fh[1] + (b2 + e2) * fh[2]
+            step = (fmag - push) / stiff if stiff > 0.0 else 1e-5
+            move_origin(origin, step, fh)
+            if abs(step) <= 1e-5:
+                break
 
 
+@law("wall", group=BondedWallGroup)
 @dataclass(frozen=True)
 class NRotBondedWallPrms:
+    """ESyS NRotBondedWallPrms(name, wallName, normalK, particleTag)."""
+
     name: str
     wallName: str
     normalK: float
@@ -89,39 +133,3 @@ class NRotBondedWallPrms:
         tag = self.particleTag
         if not isinstance(tag, (int, np.integer)) or isinstance(tag, bool):
             raise ValueError(f"{law}: particleTag must be an integer, got {self.particleTag!r}")
-
-
-class BondedWallGroup:
-    def __init__(self, prms: NRotBondedWallPrms, wall, particles):
-        self.prms = prms
-        self.name = prms.name
-        self.wall = wall
-        self.bonded_ids = np.sort(particles.id[particles.tag == prms.particleTag])
-        self.slots = np.zeros(0, np.int64)
-        self.candidates = np.zeros(0, np.int64)
-
-    category = "wall"
-
-    def on_rebuild(self, sim, old_keys) -> None:
-        """Re-find the bonded ids' slots (those that left the domain drop out) and the elastic
-        candidates among the other particles."""
-        p, grid_spacing, n = sim.particles, sim.neighbours.grid_spacing, sim.n_owned
-        bonded = np.isin(p.id[:n], self.bonded_ids)
-        if sim.comm is None:
-            self.bonded_ids = np.sort(p.id[bonded])
-        self.slots = np.flatnonzero(bonded).astype(np.int64)
-        self.candidates = wall_candidates(p.pos[:n], self.wall.origin, self.wall.normal,
-                                          grid_spacing, bonded)
-
-    def apply(self, sim) -> None:
-        p, ctx = sim.particles, sim.ctx
-        w = self.wall
-        bonded_wall_forces(p.pos, p.pos0, p.rad, self.slots, w.origin, w.origin0,
-                           self.prms.normalK, ctx.two_d, p.force, w.force)
-        elastic_wall_forces(p.pos, p.rad, self.candidates, w.origin, w.normal, self.prms.normalK,
-                            ctx.two_d, p.force, w.force)
-
-    def servo(self, p, target, ctx: Context) -> None:
-        w = self.wall
-        servo_bonded_wall(p.pos, p.pos0, p.rad, self.slots, self.candidates, w.origin, w.origin0,
-                          w.normal, self.prms.normalK, ctx.two_d, np.asarray(target, np.float64))

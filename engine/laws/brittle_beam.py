@@ -31,7 +31,8 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import check_name, check_positive
-from engine.neighbours import min_image
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
 from engine.quaternion import matTvec, matvec, qmul, to_matrix
 
 HALF_SQRT_2 = 0.5 * math.sqrt(2.0)
@@ -57,10 +58,8 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         i = s1[b]
         j = s2[b]
         m1 = to_matrix(quat[i, 0], quat[i, 1], quat[i, 2], quat[i, 3])
-        px = min_image(pos[j, 0] - pos[i, 0], periodic_x, lx)
-        py = pos[j, 1] - pos[i, 1]
-        pz = pos[j, 2] - pos[i, 2]
-        p_norm = math.sqrt(px * px + py * py + pz * pz)
+        px, py, pz, p2 = separation(pos, j, i, periodic_x, lx)
+        p_norm = math.sqrt(p2)
         rbx, rby, rbz = matvec(m1, px, py, pz)
         rb_norm = math.sqrt(rbx * rbx + rby * rby + rbz * rbz)
         r0 = rad[i] + rad[j]
@@ -147,12 +146,7 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         state[b, B_MOMENT] = math.sqrt(mbx * mbx + mby * mby + mbz * mbz)
         fr = math.sqrt(frx * frx + fry * fry + frz * frz)
         state[b, N_FORCE] = -fr if p_norm < r0 else fr
-        force[i, 0] += fx
-        force[i, 1] += fy
-        force[i, 2] += fz
-        force[j, 0] -= fx
-        force[j, 1] -= fy
-        force[j, 2] -= fz
+        add_pair_force(force, i, j, fx, fy, fz)
         torque[i, 0] += t1x
         torque[i, 1] += t1y
         torque[i, 2] += t1z
@@ -183,6 +177,7 @@ def brittle_beam_energy(const, state):
     return e
 
 
+@law("bond", rotational_only=True, count="bonds")
 @dataclass(frozen=True)
 class BrittleBeamPrms:
     """ESyS BrittleBeamPrms(name, youngsModulus, poissonsRatio, cohesion, tanAngle, tag)."""
@@ -198,7 +193,6 @@ class BrittleBeamPrms:
     beta1: float = 1.0
     beta2: float = 1.0
 
-    rotational = True
     state_width = 4
 
     def __post_init__(self):

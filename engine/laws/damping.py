@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_positive
+from engine.laws.registry import law
 
 TOLERANCE = 1e-3
 
@@ -59,6 +60,7 @@ def _validate(law: str, obj) -> None:
         raise ValueError(f"{law}: maxIterations must be an integer >= 1, got {obj.maxIterations!r}")
 
 
+@law("damping", single=True, order=0)
 @dataclass(frozen=True)
 class LinDampingPrms:
     name: str
@@ -73,6 +75,7 @@ class LinDampingPrms:
                        TOLERANCE)
 
 
+@law("damping", rotational_only=True, single=True, order=1)
 @dataclass(frozen=True)
 class RotDampingPrms:
     name: str

@@ -8,12 +8,14 @@ Candidates are the particles with |dist| < gridSpacing at the last neighbour reb
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_name, check_positive
+from engine.laws.base import check_name, check_positive
+from engine.laws.registry import law
 
 PI = 3.141592654  # ESyS's literal for the elastic wall
 
@@ -57,9 +59,9 @@ def elastic_wall_forces(pos, rad, cand, origin, normal, k, two_d, force, wall_fo
 
 @njit(cache=True, error_model="numpy")
 def elastic_wall_response(pos, rad, cand, origin, normal, k, two_d):
-    """(sum of k_eff of touching particles, total force on the particles) for the servo."""
-    stiff = 0.0
-    fout = np.zeros(3)
+    """[sum of k_eff of the touching candidates, total force on them (x, y, z)]: what the servo
+    needs of this rank's particles."""
+    out = np.zeros(4)
     for c in range(cand.shape[0]):
         p = cand[c]
         dist = ((pos[p, 0] - origin[0]) * normal[0] + (pos[p, 1] - origin[1]) * normal[1]
@@ -67,35 +69,42 @@ def elastic_wall_response(pos, rad, cand, origin, normal, k, two_d):
         r = rad[p]
         if dist < r:
             ke = wall_stiffness(k, r, two_d)
-            stiff += ke
+            out[0] += ke
             for a in range(3):
-                fout[a] += ke * (r - dist) * normal[a]
-    return stiff, fout
+                out[1 + a] += ke * (r - dist) * normal[a]
+    return out
 
 
-@dataclass(frozen=True)
-class NRotElasticWallPrms:
-    name: str
-    wallName: str
-    normalK: float
+def servo_direction(target) -> tuple[float, list[float]]:
+    """(|F|, F / |F|) of a servo's target force F (3 numbers), as Python floats (the servo
+    loops below are Python: a few iterations, each one kernel call and, on MPI ranks, one
+    sum over the ranks)."""
+    t0, t1, t2 = np.asarray(target, np.float64).tolist()
+    fmag = math.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+    if fmag == 0.0:
+        return 0.0, [0.0, 0.0, 0.0]
+    return fmag, [t0 / fmag, t1 / fmag, t2 / fmag]
 
-    def __post_init__(self):
-        check_name("NRotElasticWallPrms", self.name)
-        check_name("NRotElasticWallPrms", self.wallName)
-        object.__setattr__(self, "normalK",
-                           check_positive("NRotElasticWallPrms", "normalK", self.normalK))
+
+def move_origin(origin: np.ndarray, step: float, direction) -> None:
+    """origin += step * direction, component by component (as ESyS)."""
+    origin[0] += step * direction[0]
+    origin[1] += step * direction[1]
+    origin[2] += step * direction[2]
 
 
 class ElasticWallGroup:
     """A wall interaction group: the law, its wall and the current candidate slots."""
 
-    def __init__(self, prms: NRotElasticWallPrms, wall):
+    category = "wall"
+    #: particle-slot arrays (each with the arrays that run parallel to it); engine/pairs.py
+    slot_fields = {"candidates": ()}
+
+    def __init__(self, prms, sim):
         self.prms = prms
         self.name = prms.name
-        self.wall = wall
+        self.wall = sim.wall(prms.wallName)
         self.candidates = np.zeros(0, np.int64)
-
-    category = "wall"
 
     def on_rebuild(self, sim, old_keys) -> None:
         self.candidates = wall_candidates(sim.particles.pos[:sim.n_owned], self.wall.origin,
@@ -107,26 +116,38 @@ class ElasticWallGroup:
         elastic_wall_forces(p.pos, p.rad, self.candidates, self.wall.origin, self.wall.normal,
                             self.prms.normalK, ctx.two_d, p.force, self.wall.force)
 
-    def servo(self, p, target, ctx: Context) -> None:
-        servo_elastic_wall(p.pos, p.rad, self.candidates, self.wall.origin, self.wall.normal,
-                           self.prms.normalK, ctx.two_d, np.asarray(target, np.float64))
+    def servo(self, sim, target) -> None:
+        """ESyS applyForceToWall on an elastic wall: move the wall along F^ = target/|target|
+        until the particles' push balances ``target``. K = sum of touching k_eff, F_g = force
+        of the particles on the wall (both summed over the ranks); df = (target + F_g) . F^;
+        move by df / K (1e-5 when K = 0); repeat while fewer than 50 moves and
+        df / |target| > 1e-3."""
+        fmag, fh = servo_direction(target)
+        if fmag == 0.0:
+            return
+        p, w, k, two_d = sim.particles, self.wall, self.prms.normalK, sim.domain.two_d
+        origin = w.origin
+        for _ in range(50):
+            stiff, f0, f1, f2 = sim.reduce_sum(elastic_wall_response(
+                p.pos, p.rad, self.candidates, origin, w.normal, k, two_d)).tolist()
+            df = fmag - (f0 * fh[0] + f1 * fh[1] + f2 * fh[2])
+            step = df / stiff if stiff > 0.0 else 1e-5
+            move_origin(origin, step, fh)
+            if df / fmag <= 1e-3:
+                break
 
 
-@njit(cache=True, error_model="numpy")
-def servo_elastic_wall(pos, rad, cand, origin, normal, k, two_d, target):
-    """ESyS applyForceToWall on an elastic wall: move the wall along F^ = target/|target| until
-    the particles' push balances ``target``. K = sum of touching k_eff, F_g = force of the
-    particles on the wall; df = (target + F_g) . F^; move by df / K (1e-5 when K = 0); repeat
-    while fewer than 50 moves and df / |target| > 1e-3. Moves ``origin`` in place."""
-    fmag = np.sqrt(target[0] ** 2 + target[1] ** 2 + target[2] ** 2)
-    if fmag == 0.0:
-        return
-    fh = target / fmag
-    for _ in range(50):
-        stiff, on_particles = elastic_wall_response(pos, rad, cand, origin, normal, k, two_d)
-        df = fmag - (on_particles[0] * fh[0] + on_particles[1] * fh[1] + on_particles[2] * fh[2])
-        step = df / stiff if stiff > 0.0 else 1e-5
-        for a in range(3):
-            origin[a] += step * fh[a]
-        if df / fmag <= 1e-3:
-            break
+@law("wall", group=ElasticWallGroup)
+@dataclass(frozen=True)
+class NRotElasticWallPrms:
+    """ESyS NRotElasticWallPrms(name, wallName, normalK)."""
+
+    name: str
+    wallName: str
+    normalK: float
+
+    def __post_init__(self):
+        check_name("NRotElasticWallPrms", self.name)
+        check_name("NRotElasticWallPrms", self.wallName)
+        object.__setattr__(self, "normalK",
+                           check_positive("NRotElasticWallPrms", "normalK", self.normalK))

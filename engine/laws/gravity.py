@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from numba import njit
 
 from engine.laws.base import Context, check_finite, check_name
+from engine.laws.registry import law
 
 
 @njit(cache=True, error_model="numpy")
@@ -16,6 +17,7 @@ def gravity_forces(mass, gx, gy, gz, force):
         force[p, 2] += mass[p] * gz
 
 
+@law("body")
 @dataclass(frozen=True)
 class GravityPrms:
     """acceleration: a 3-vector (length / time^2)."""

@@ -16,7 +16,8 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import check_bool, check_name, check_positive
-from engine.neighbours import min_image
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
 
 K_EFF, BREAK = 0, 1          # constants columns
 DIST, FORCE = 0, 1           # state columns
@@ -27,21 +28,15 @@ def nrot_bond_forces(pos, rad, s1, s2, const, state, periodic_x, lx, force):
     for b in range(s1.shape[0]):
         i = s1[b]
         j = s2[b]
-        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
-        dy = pos[i, 1] - pos[j, 1]
-        dz = pos[i, 2] - pos[j, 2]
-        d = math.sqrt(dx * dx + dy * dy + dz * dz)
+        dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
+        d = math.sqrt(d2)
         f = const[b, K_EFF] * (d - (rad[i] + rad[j])) / d
         state[b, DIST] = d
         state[b, FORCE] = abs(f) * d
-        force[j, 0] += f * dx
-        force[j, 1] += f * dy
-        force[j, 2] += f * dz
-        force[i, 0] -= f * dx
-        force[i, 1] -= f * dy
-        force[i, 2] -= f * dz
+        add_pair_force(force, i, j, -(f * dx), -(f * dy), -(f * dz))   # pulls i towards j
 
 
+@law("bond", count="bonds")
 @dataclass(frozen=True)
 class NRotBondPrms:
     """ESyS NRotBondPrms(name, normalK, breakDistance, tag, scaling=True)."""
@@ -52,7 +47,6 @@ class NRotBondPrms:
     tag: int
     scaling: bool = True
 
-    rotational = False
     state_width = 2
 
     def __post_init__(self):

@@ -13,7 +13,8 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_bool, check_name, check_positive
-from engine.neighbours import min_image
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
 
 #: stiffness scaling modes: k_eff = k, k (r1+r2)/2, k (r1+r2)/4, k / (r1+r2)
 SCALE_NONE, SCALE_HALF, SCALE_QUARTER, SCALE_INVERSE = 0, 1, 2, 3
@@ -36,22 +37,15 @@ def elastic_pair_forces(pos, rad, pi, pj, k, mode, periodic_x, lx, force):
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
-        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
-        dy = pos[i, 1] - pos[j, 1]
-        dz = pos[i, 2] - pos[j, 2]
+        dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
-        d2 = dx * dx + dy * dy + dz * dz
         if d2 < rsum * rsum:
             d = np.sqrt(d2)
             f = scaled_stiffness(k, rsum, mode) * (rsum - d) / d
-            force[i, 0] += f * dx
-            force[i, 1] += f * dy
-            force[i, 2] += f * dz
-            force[j, 0] -= f * dx
-            force[j, 1] -= f * dy
-            force[j, 2] -= f * dz
+            add_pair_force(force, i, j, f * dx, f * dy, f * dz)
 
 
+@law("pair", count="interactions")
 @dataclass(frozen=True)
 class NRotElasticPrms:
     """ESyS NRotElasticPrms(name, normalK, scaling=True)."""
@@ -59,8 +53,6 @@ class NRotElasticPrms:
     name: str
     normalK: float
     scaling: bool = True
-
-    history_width = 0
 
     def __post_init__(self):
         check_name("NRotElasticPrms", self.name)

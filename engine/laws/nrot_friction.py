@@ -16,7 +16,8 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_bool, check_name, check_nonneg, check_positive
-from engine.neighbours import min_image
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
 
 
 @njit(cache=True, error_model="numpy")
@@ -32,11 +33,8 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
-        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
-        dy = pos[i, 1] - pos[j, 1]
-        dz = pos[i, 2] - pos[j, 2]
+        dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
-        d2 = dx * dx + dy * dy + dz * dz
         if d2 >= rsum * rsum:
             shear[q, 0] = 0.0
             shear[q, 1] = 0.0
@@ -69,17 +67,10 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
         shear[q, 0] = fsx
         shear[q, 1] = fsy
         shear[q, 2] = fsz
-        fx = fn_mag * nx + fsx
-        fy = fn_mag * ny + fsy
-        fz = fn_mag * nz + fsz
-        force[i, 0] += fx
-        force[i, 1] += fy
-        force[i, 2] += fz
-        force[j, 0] -= fx
-        force[j, 1] -= fy
-        force[j, 2] -= fz
+        add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
 
 
+@law("pair", history=("shear_force_x", "shear_force_y", "shear_force_z"), count="touching")
 @dataclass(frozen=True)
 class NRotFrictionPrms:
     """ESyS NRotFrictionPrms(name, normalK, dynamicMu, shearK, scaling=False)."""
@@ -89,8 +80,6 @@ class NRotFrictionPrms:
     dynamicMu: float
     shearK: float
     scaling: bool = False
-
-    history_width = 3
 
     def __post_init__(self):
         law = "NRotFrictionPrms"

@@ -12,8 +12,10 @@ from dataclasses import dataclass
 
 from engine.laws.base import Context, check_bool, check_name, check_positive
 from engine.laws.nrot_elastic import SCALE_HALF, SCALE_NONE, elastic_pair_forces
+from engine.laws.registry import law
 
 
+@law("pair", rotational_only=True, count="interactions")
 @dataclass(frozen=True)
 class RotElasticPrms:
     """ESyS RotElasticPrms(name, normalK, scaling=True)."""
@@ -21,8 +23,6 @@ class RotElasticPrms:
     name: str
     normalK: float
     scaling: bool = True
-
-    history_width = 0
 
     def __post_init__(self):
         check_name("RotElasticPrms", self.name)

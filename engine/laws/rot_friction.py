@@ -35,7 +35,8 @@ from engine.laws.base import (
     check_nonneg,
     check_positive,
 )
-from engine.neighbours import min_image
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
 
 PI = np.pi
 
@@ -47,11 +48,8 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
-        dx = min_image(pos[i, 0] - pos[j, 0], periodic_x, lx)
-        dy = pos[i, 1] - pos[j, 1]
-        dz = pos[i, 2] - pos[j, 2]
+        dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
-        d2 = dx * dx + dy * dy + dz * dz
         if d2 >= rsum * rsum:
             for c in range(4):
                 hist[q, c] = 0.0
@@ -97,12 +95,7 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_
         hist[q, 1] = fsy
         hist[q, 2] = fsz
         hist[q, 3] = 1.0 if slipping else 0.0
-        force[i, 0] += fn_mag * nx + fsx
-        force[i, 1] += fn_mag * ny + fsy
-        force[i, 2] += fn_mag * nz + fsz
-        force[j, 0] -= fn_mag * nx + fsx
-        force[j, 1] -= fn_mag * ny + fsy
-        force[j, 2] -= fn_mag * nz + fsz
+        add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
         torque[i, 0] += l1y * fsz - l1z * fsy
         torque[i, 1] += l1z * fsx - l1x * fsz
         torque[i, 2] += l1x * fsy - l1y * fsx
@@ -111,6 +104,11 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_
         torque[j, 2] -= l2x * fsy - l2y * fsx
 
 
+#: per-pair history of both frictional laws: the shear spring force and the slipping flag
+ROT_FRICTION_HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping")
+
+
+@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching")
 @dataclass(frozen=True)
 class FrictionPrms:
     """ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu)."""
@@ -120,8 +118,6 @@ class FrictionPrms:
     poissonsRatio: float
     dynamicMu: float
     staticMu: float
-
-    history_width = 4
 
     def __post_init__(self):
         law = "FrictionPrms"
@@ -150,6 +146,7 @@ class FrictionPrms:
                             p.force, p.torque)
 
 
+@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching")
 @dataclass(frozen=True)
 class RotFrictionPrms:
     """ESyS RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True)."""
@@ -160,8 +157,6 @@ class RotFrictionPrms:
     staticMu: float
     shearK: float
     scaling: bool = True
-
-    history_width = 4
 
     def __post_init__(self):
         law = "RotFrictionPrms"

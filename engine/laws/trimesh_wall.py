@@ -60,6 +60,7 @@ from numba import njit
 
 from engine.laws.base import check_name, check_positive
 from engine.laws.elastic_wall import wall_stiffness
+from engine.laws.registry import law
 
 # Measured on ESyS-Particle 2.3.5 (Debian): mesh contacts have k_eff = r normalK in 3D, without
 # the pi of the planar wall (the source reads pi r normalK). See docs/conventions.md.
@@ -363,25 +364,7 @@ def trimesh_forces(pos, rad, nodes, tris, normals, edges, edge_tris, corner_star
                 tri_force[t, 2] -= f2 / nt
 
 
-# ---------------------------------------------------------------- parameters and group
-@dataclass(frozen=True)
-class NRotElasticTriMeshPrms:
-    name: str
-    meshName: str
-    normalK: float
-
-    def __post_init__(self):
-        law = "NRotElasticTriMeshPrms"
-        check_name(law, self.name)
-        if not isinstance(self.meshName, str) or not self.meshName:
-            raise ValueError(f"{law}: meshName must be a non-empty string, "
-                             f"got {self.meshName!r}")
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
-
-    def make_group(self, sim):
-        return ElasticTriMeshGroup(self, sim)
-
-
+# ---------------------------------------------------------------- group and parameters
 def _mesh(sim, name: str, law: str):
     meshes = getattr(sim, "meshes", {})
     try:
@@ -396,8 +379,10 @@ class ElasticTriMeshGroup:
     (triangle, edge and corner candidates)."""
 
     category = "pair"  # ESyS keeps tri-mesh groups with the dynamic pair groups
+    #: particle-slot arrays (each with the arrays that run parallel to it); engine/pairs.py
+    slot_fields = {"tri_p": ("tri_t", "tri_n"), "edge_p": ("edge_e",), "corner_p": ("corner_c",)}
 
-    def __init__(self, prms: NRotElasticTriMeshPrms, sim):
+    def __init__(self, prms, sim):
         self.prms = prms
         self.name = prms.name
         self.mesh_name = prms.meshName
@@ -428,6 +413,11 @@ class ElasticTriMeshGroup:
         self._nodes_at_build = m.nodes.copy()
         self._n_at_build = n
 
+    def on_slots_changed(self, sim) -> None:
+        """The slot lists were cut to a rank's particles or gathered: they are as fresh as
+        before, so no refresh is due."""
+        self._n_at_build = sim.n_owned
+
     def _first_user_of_mesh(self, sim) -> bool:
         for g in list(sim.pair_groups) + list(sim.bond_groups):
             if getattr(g, "mesh", None) is self.mesh:
@@ -445,3 +435,21 @@ class ElasticTriMeshGroup:
                        m.corner_start, m.corner_triangles, self.tri_p, self.tri_t, self.tri_n,
                        self.edge_p, self.edge_e, self.corner_p, self.corner_c,
                        self.prms.normalK, sim.ctx.two_d, p.force, m.force, m.triangle_force)
+
+
+@law("pair", group=ElasticTriMeshGroup)
+@dataclass(frozen=True)
+class NRotElasticTriMeshPrms:
+    """ESyS NRotElasticTriMeshPrms(name, meshName, normalK)."""
+
+    name: str
+    meshName: str
+    normalK: float
+
+    def __post_init__(self):
+        law = "NRotElasticTriMeshPrms"
+        check_name(law, self.name)
+        if not isinstance(self.meshName, str) or not self.meshName:
+            raise ValueError(f"{law}: meshName must be a non-empty string, "
+                             f"got {self.meshName!r}")
+        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))

@@ -47,6 +47,31 @@ def world_rank() -> int:
     return 0 if comm is None else comm.Get_rank()
 
 
+class Team:
+    """The processes that do one piece of work together: this process alone (``comm`` None) or
+    the ranks of an MPI launch. What a driver such as the job runner needs, the same on one
+    process and on many: ``root`` (rank 0), ``size``, ``bcast`` (rank 0's value on every
+    rank), ``any`` (a flag set on any rank), ``abort``."""
+
+    def __init__(self, comm=None):
+        self.comm = comm
+        self.rank = 0 if comm is None else comm.Get_rank()
+        self.size = 1 if comm is None else comm.Get_size()
+        self.root = self.rank == 0
+
+    def bcast(self, value):
+        return value if self.comm is None else self.comm.bcast(value, root=0)
+
+    def any(self, flag) -> bool:
+        return bool(flag) if self.comm is None else any_rank(self.comm, bool(flag))
+
+    def abort(self, code: int) -> None:
+        """End every rank (the others may wait in a collective for this one); nothing on one
+        process."""
+        if self.comm is not None:
+            self.comm.Abort(code)
+
+
 class CommTimer:
     """Wall time spent in communication (halo exchange, reductions, migration)."""
 

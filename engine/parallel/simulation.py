@@ -25,24 +25,32 @@ import copy
 import numpy as np
 
 from engine.bonds import BondGroup
-from engine.laws.bonded_wall import BondedWallGroup, bonded_wall_response
-from engine.laws.elastic_wall import ElasticWallGroup, elastic_wall_response
-from engine.laws.trimesh_wall import ElasticTriMeshGroup
-from engine.neighbours import ID_LIMIT, id_keys, pair_keys, wrap_periodic_x
+from engine.neighbours import (
+    ID_LIMIT,
+    id_keys,
+    min_image_rows,
+    pair_keys,
+    slots_of_ids,
+    wrap_periodic_x,
+)
+from engine.pairs import PairGroup
 from engine.parallel.comm import CommTimer, allmax, allsum, any_rank, pack_ghosts, unpack_ghosts
 from engine.parallel.decomposition import Decomposition
 from engine.particles import Particles
-from engine.simulation import PairGroup, Simulation
+from engine.simulation import Simulation
 
-#: particle-slot arrays of the wall and mesh groups, with the arrays that run parallel to them
-CANDIDATE_FIELDS = {"candidates": (), "slots": (), "tri_p": ("tri_t", "tri_n"),
-                    "edge_p": ("edge_e",), "corner_p": ("corner_c",)}
 BOND_FIELDS = ("id1", "id2", "d0", "const", "state", "rsum")
 #: every this many neighbour rebuilds, the cuts move if a rank holds more than REBALANCE_RATIO
 #: times the mean number of particles (deterministic: it depends on the state only)
 REBALANCE_EVERY = 20
 REBALANCE_RATIO = 1.2
-SUPPORTED_GROUPS = (PairGroup, BondGroup, ElasticWallGroup, BondedWallGroup, ElasticTriMeshGroup)
+
+
+def _is_candidate_group(g) -> bool:
+    """A group whose particle lists (its ``slot_fields``) are found anew from the owned
+    particles at every rebuild: walls, meshes and plug-in groups. Pair and bond groups keep
+    per-pair state that migrates with the particles."""
+    return not isinstance(g, (PairGroup, BondGroup))
 
 
 def _fields(p: Particles, index) -> dict:
@@ -73,10 +81,7 @@ def _longest_bond(sim, pos=None) -> float:
     out = 0.0
     for g in sim.bond_groups:
         if g.n:
-            d = pos[g.s2] - pos[g.s1]
-            if sim.domain.periodic_x:
-                lx = sim.domain.length_x
-                d[:, 0] -= lx * np.floor(d[:, 0] / lx + 0.5)
+            d = min_image_rows(pos[g.s2] - pos[g.s1], sim.domain)
             out = max(out, float(np.sqrt((d * d).sum(axis=1)).max()))
     return out
 
@@ -85,10 +90,16 @@ class ParallelSimulation(Simulation):
     """A Simulation that is one rank of a domain decomposition; see the module docstring.
     Made by ``make_parallel``; ``global_simulation()`` collects the whole state on rank 0."""
 
+    pairs_in_key_order = True
+
     # ---------------------------------------------------------------- ranks
     @property
     def n_owned(self) -> int:
         return self._n_owned
+
+    @property
+    def n_ranks(self) -> int:
+        return self.size
 
     @property
     def is_root(self) -> bool:
@@ -97,6 +108,23 @@ class ParallelSimulation(Simulation):
     def reduce_sum(self, value):
         with self.comm_timer:
             return allsum(self.comm, value)
+
+    def counted_here(self, s1: np.ndarray, s2: np.ndarray) -> np.ndarray:
+        """Mask of the pairs (slots s1, s2) counted on this rank: those whose particle with
+        the smaller id is owned here (so every pair is counted on exactly one rank)."""
+        ids = self.particles.id
+        return np.where(ids[s1] < ids[s2], s1, s2) < self._n_owned
+
+    def gather_particles(self, fields) -> tuple[dict, np.ndarray]:
+        """The given fields of every rank's owned particles, in id order, and their inner
+        mask, on every rank (one allgather)."""
+        p, n = self.particles, self._n_owned
+        inner = self.inner_mask()[:n]
+        with self.comm_timer:
+            parts = self.comm.allgather(({f: getattr(p, f)[:n] for f in fields}, inner))
+        order = np.argsort(np.concatenate([d["id"] for d, _ in parts]), kind="stable")
+        whole = {f: np.concatenate([d[f] for d, _ in parts])[order] for f in fields}
+        return whole, np.concatenate([m for _, m in parts])[order]
 
     def _init_parallel(self, comm, decomposition: Decomposition, halo: float) -> None:
         self.comm = comm
@@ -145,7 +173,7 @@ class ParallelSimulation(Simulation):
             keep = np.isin(g.id1, owned_ids) | np.isin(g.id2, owned_ids)
             self._set_bonds(g, [_bond_rows(g, keep)], removed=np.zeros(0, np.int64))
         for g in self.wall_groups + self.pair_groups:
-            if not isinstance(g, PairGroup):
+            if _is_candidate_group(g):
                 self._filter_candidates(g, global_ids, owned_ids)
         if self._started:
             self._build_pairs(p.pos_rebuild)
@@ -156,17 +184,16 @@ class ParallelSimulation(Simulation):
             self._needs_rebuild = True
 
     def _filter_candidates(self, g, global_ids, owned_ids) -> None:
-        for f, companions in CANDIDATE_FIELDS.items():
-            if not hasattr(g, f):
-                continue
+        """Keep the entries of the group's slot arrays whose particle this rank owns."""
+        for f, companions in g.slot_fields.items():
             arr = getattr(g, f)
             ids = global_ids[arr] if arr.shape[0] else np.zeros(0, np.int64)
             keep = np.isin(ids, owned_ids)
             setattr(g, f, np.searchsorted(owned_ids, ids[keep]).astype(np.int64))
             for c in companions:
                 setattr(g, c, np.ascontiguousarray(getattr(g, c)[keep]))
-        if isinstance(g, ElasticTriMeshGroup):
-            g._n_at_build = self._n_owned
+        if hasattr(g, "on_slots_changed"):
+            g.on_slots_changed(self)
 
     # ---------------------------------------------------------------- lists
     def _build_pairs(self, pos) -> None:
@@ -248,10 +275,8 @@ class ParallelSimulation(Simulation):
         lids, ldest = lids[order], ldest[order]
 
         def dest_of(ids):
-            if not lids.shape[0]:
-                return np.full(ids.shape, -1, np.int64)
-            k = np.minimum(np.searchsorted(lids, ids), lids.shape[0] - 1)
-            return np.where(lids[k] == ids, ldest[k], -1)
+            k = slots_of_ids(lids, ids)
+            return np.where(k >= 0, ldest[np.maximum(k, 0)], -1) if lids.shape[0] else k
 
         pair_groups = [g for g in self.pair_groups if isinstance(g, PairGroup)]
         pair_dest = []
@@ -369,15 +394,10 @@ class ParallelSimulation(Simulation):
                 m.force[:] = total[:3]
                 m.triangle_force[:] = total[3:].reshape(m.triangle_force.shape)
 
-    def _update_bonds(self) -> None:
+    def _bonds_broken(self, group, keys) -> None:
+        """Count the broken bonds whose first particle this rank owns (summed at a gather)."""
         owned_ids = self.particles.id[:self._n_owned]
-        for g in self.bond_groups:
-            keys = g.update(self)
-            if keys.shape[0]:
-                self._broken_first[g.name] += int(np.isin(keys // ID_LIMIT, owned_ids).sum())
-                for pg in self.pair_groups:
-                    if isinstance(pg, PairGroup) and g in pg.excluders:
-                        pg.admit(self, keys)
+        self._broken_first[group.name] += int(np.isin(keys // ID_LIMIT, owned_ids).sum())
 
     def _any(self, flag: bool) -> bool:
         with self.comm_timer:
@@ -390,55 +410,6 @@ class ParallelSimulation(Simulation):
     def _integrate(self) -> None:
         super()._integrate()
         self._exchange_halo()
-
-    def apply_force_to_wall(self, group_name: str, force) -> None:
-        """ESyS applyForceToWall with the particles' response summed over the ranks at each
-        iteration (the same iteration as the serial kernels in laws/elastic_wall.py and
-        laws/bonded_wall.py)."""
-        g = self.wall_group(group_name)
-        if self._needs_rebuild:
-            self._rebuild()
-        w = g.wall
-        before = w.origin.copy()
-        target = np.asarray(force, np.float64).reshape(3)
-        fmag = float(np.sqrt(target[0] ** 2 + target[1] ** 2 + target[2] ** 2))
-        p, two_d, k = self.particles, self.ctx.two_d, g.prms.normalK
-        if fmag != 0.0:
-            fh = target / fmag
-            if isinstance(g, BondedWallGroup):
-                kb, _ = bonded_wall_response(p.pos, p.pos0, p.rad, g.slots, w.origin, w.origin0,
-                                             k, two_d)
-                ke, _ = elastic_wall_response(p.pos, p.rad, g.candidates, w.origin, w.normal,
-                                              k, two_d)
-                kk = self.reduce_sum(np.array([kb, ke]))
-                stiff = kk[0] + kk[1]
-                for _ in range(10):
-                    _, fb = bonded_wall_response(p.pos, p.pos0, p.rad, g.slots, w.origin,
-                                                 w.origin0, k, two_d)
-                    _, fe = elastic_wall_response(p.pos, p.rad, g.candidates, w.origin,
-                                                  w.normal, k, two_d)
-                    t = self.reduce_sum(np.concatenate([fb, fe]))
-                    push = ((t[0] + t[3]) * fh[0] + (t[1] + t[4]) * fh[1]
-                            + (t[2] + t[5]) * fh[2])
-                    step = (fmag - push) / stiff if stiff > 0.0 else 1e-5
-                    for a in range(3):
-                        w.origin[a] += step * fh[a]
-                    if abs(step) <= 1e-5:
-                        break
-            elif isinstance(g, ElasticWallGroup):
-                for _ in range(50):
-                    stiff, on_p = elastic_wall_response(p.pos, p.rad, g.candidates, w.origin,
-                                                        w.normal, k, two_d)
-                    t = self.reduce_sum(np.array([stiff, on_p[0], on_p[1], on_p[2]]))
-                    df = fmag - (t[1] * fh[0] + t[2] * fh[1] + t[3] * fh[2])
-                    step = df / t[0] if t[0] > 0.0 else 1e-5
-                    for a in range(3):
-                        w.origin[a] += step * fh[a]
-                    if df / fmag <= 1e-3:
-                        break
-            else:
-                raise ValueError(f"applyForceToWall: {type(g).__name__} cannot be servoed")
-        w.velocity = (w.origin - before) / self.dt
 
     # ---------------------------------------------------------------- global state
     def global_simulation(self) -> Simulation | None:
@@ -463,11 +434,10 @@ class ParallelSimulation(Simulation):
                 groups.append(_bond_rows(g, slice(None)))
             else:
                 d = {}
-                for f, companions in CANDIDATE_FIELDS.items():
-                    if hasattr(g, f):
-                        d[f] = ids[getattr(g, f)]
-                        for c in companions:
-                            d[c] = getattr(g, c)
+                for f, companions in g.slot_fields.items():
+                    d[f] = ids[getattr(g, f)]
+                    for c in companions:
+                        d[c] = getattr(g, c)
                 groups.append(d)
         msg = {"p": _fields(p, slice(0, n)), "pairs": (ids[nb.pair_i], ids[nb.pair_j]),
                "groups": groups}
@@ -518,9 +488,7 @@ class ParallelSimulation(Simulation):
                 c.n_broken = self._broken_offset[g.name] + int(round(
                     broken[self.bond_groups.index(g)]))
             else:
-                for f, companions in CANDIDATE_FIELDS.items():
-                    if f not in rows[0]:
-                        continue
+                for f, companions in g.slot_fields.items():
                     pid = np.concatenate([r[f] for r in rows])
                     if companions:   # mesh lists are in (mesh element, particle) order
                         order = np.lexsort((pid, np.concatenate([r[companions[0]]
@@ -531,10 +499,6 @@ class ParallelSimulation(Simulation):
                     for comp in companions:
                         setattr(c, comp, np.ascontiguousarray(
                             np.concatenate([r[comp] for r in rows])[order]))
-                if isinstance(g, ElasticTriMeshGroup):
-                    c._n_at_build = gp.n
-                if isinstance(g, BondedWallGroup):
-                    c.bonded_ids = np.sort(gids[np.isin(gids, g.bonded_ids)])
             new[id(g)] = c
         for c in new.values():
             if hasattr(c, "excluders"):
@@ -542,6 +506,9 @@ class ParallelSimulation(Simulation):
         g_sim.pair_groups = [new[id(g)] for g in self.pair_groups]
         g_sim.bond_groups = [new[id(g)] for g in self.bond_groups]
         g_sim.wall_groups = [new[id(g)] for g in self.wall_groups]
+        for c in g_sim.wall_groups + g_sim.pair_groups:
+            if _is_candidate_group(c) and hasattr(c, "on_slots_changed"):
+                c.on_slots_changed(g_sim)
         g_sim.decomposition_json = self.decomposition.to_json()
         return g_sim
 
@@ -559,9 +526,10 @@ def make_parallel(sim: Simulation, comm=None, dims=None) -> Simulation:
     if isinstance(sim, ParallelSimulation):
         return sim
     for g in sim.pair_groups + sim.bond_groups + sim.wall_groups:
-        if not isinstance(g, SUPPORTED_GROUPS):
+        if _is_candidate_group(g) and not hasattr(g, "slot_fields"):
             raise ValueError(f"interaction group {g.name!r} ({type(g).__name__}) is not "
-                             f"supported on more than one rank")
+                             f"supported on more than one rank: its group declares no "
+                             f"slot_fields (engine/pairs.py)")
     p = sim.particles
     ref = p.pos_rebuild if sim.started else p.pos
     rmax = float(p.rad.max()) if p.n else 0.0
