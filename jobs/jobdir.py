@@ -65,6 +65,19 @@ class JobDir:
             self._spec = json.loads((self.path / "spec.json").read_text())
         return self._spec
 
+    def spec_problem(self) -> str | None:
+        """None if spec.json still matches the hash it was created with, else a one-line
+        message (a job's parameters are its identity: they are frozen)."""
+        spec = self.spec
+        if "hash" not in spec or "params" not in spec or "scenario" not in spec:
+            return f"{self.id}: {self.path / 'spec.json'} lacks its scenario, params or hash"
+        actual = param_hash(spec["scenario"], spec["params"])
+        if actual != spec["hash"]:
+            return (f"{self.id}: {self.path / 'spec.json'} was edited: its parameters no "
+                    f"longer match the job's hash {spec['hash']} (now {actual}); restore it, "
+                    f"or change the experiment and submit it, which makes a new job")
+        return None
+
     def read_state(self) -> dict:
         try:
             return json.loads((self.path / "state.json").read_text())

@@ -23,7 +23,7 @@ import traceback
 
 from engine.checkpoint import CheckpointError, load_checkpoint, load_newest_valid, save_checkpoint
 from engine.parallel import make_parallel, world
-from engine.parallel.comm import any_rank
+from engine.parallel.comm import Team
 from engine.scenarios import SCENARIOS
 from engine.series import SeriesFile, attach
 from jobs.jobdir import JobDir
@@ -32,6 +32,7 @@ EXIT_DONE = 0
 EXIT_FAILED = 1
 EXIT_INTERRUPTED = 75     # EX_TEMPFAIL: the scheduler layer requeues on it
 EXIT_LOCKED = 73          # EX_CANTCREAT: another runner holds the job
+EXIT_SPEC = 65            # EX_DATAERR: spec.json no longer matches its hash (edited by hand)
 
 HEARTBEAT_SECONDS = 1.0  # how often state.json gets the current step
 
@@ -62,69 +63,46 @@ def _slurm_id() -> str | None:
 
 
 def _checkpoint(job: JobDir, sim, series) -> None:
-    if sim.comm is not None:
-        whole = sim.global_simulation()     # collective; the whole state on rank 0
-        if not sim.is_root:
-            return
-    else:
-        whole = sim
+    whole = sim.global_simulation()     # collective on ranks; the whole state on rank 0
+    if not sim.is_root:
+        return
     series.flush()
     save_checkpoint(whole, job.checkpoint_path(sim.step), scenario=job.spec["scenario"],
-                    meta={"job_id": job.id, "hash": job.spec["hash"],
-                          "ranks": 1 if sim.comm is None else sim.size})
+                    meta={"job_id": job.id, "hash": job.spec["hash"], "ranks": sim.n_ranks})
     job.rotate_checkpoints(2)
     job.update_state(checkpoint_step=sim.step, checkpoint_time=time.time(), step=sim.step,
                      heartbeat=time.time())
     job.log(f"checkpoint at step {sim.step}")
 
 
-def run_job(job: JobDir, progress=None, comm=None) -> int:
-    """Run (or continue) one job in this process — or, under an MPI launcher, on all its ranks
-    together (``comm``: default the launcher's world); returns the exit code (the same on
-    every rank)."""
-    comm = comm if comm is not None else world()
-    if comm is not None:
-        return _run_job_ranks(job, progress, comm)
+def _refusal(job: JobDir) -> int | None:
+    """Why this runner must not start (its exit code), or None: the lock is taken (EXIT_LOCKED),
+    the job is done, or its spec no longer matches its hash (EXIT_SPEC). Rank 0 only; on
+    EXIT_DONE and EXIT_SPEC it holds the lock."""
     if not job.try_lock():
         print(f"{job.id}: already being run by {job.lock_holder()}; not starting it twice")
         return EXIT_LOCKED
-    try:
-        state = job.read_state()
-        if state.get("status") == "done":
-            print(f"{job.id}: already done")
-            return EXIT_DONE
-        spec = job.spec
-        total = int(spec["params"]["time.steps"])
-        every = int(spec["run"].get("checkpoint_every") or max(1, total // 10))
-        job.update_state(status="running", attempts=int(state.get("attempts") or 0) + 1,
-                         host=socket.gethostname(), pid=os.getpid(), heartbeat=time.time(),
-                         total_steps=total, last_error=None, ranks=1,
-                         scheduler_job_id=_slurm_id() or state.get("scheduler_job_id"))
-        return _run(job, spec, total, every, progress)
-    except Exception as exc:  # noqa: BLE001 - any failure is recorded and reported
-        msg = f"{type(exc).__name__}: {exc}".splitlines()[0]
-        job.update_state(status="failed", last_error=msg, heartbeat=time.time())
-        job.log("failed: " + msg + "\n" + traceback.format_exc())
-        print(f"{job.id}: failed: {msg}")
-        return EXIT_FAILED
-    finally:
-        job.unlock()
+    if job.read_state().get("status") == "done":
+        print(f"{job.id}: already done")
+        return EXIT_DONE
+    problem = job.spec_problem()
+    if problem:
+        job.update_state(last_error=problem)
+        job.log("refused: " + problem)
+        print(f"error: {problem}")
+        return EXIT_SPEC
+    return None
 
 
-def _run_job_ranks(job: JobDir, progress, comm) -> int:
-    """run_job on the ranks of ``comm``: rank 0 locks and writes, every rank computes."""
-    root = comm.Get_rank() == 0
-    verdict = None
-    if root:
-        if not job.try_lock():
-            print(f"{job.id}: already being run by {job.lock_holder()}; not starting it twice")
-            verdict = EXIT_LOCKED
-        elif job.read_state().get("status") == "done":
-            print(f"{job.id}: already done")
-            verdict = EXIT_DONE
-    verdict = comm.bcast(verdict, root=0)
+def run_job(job: JobDir, progress=None, comm=None) -> int:
+    """Run (or continue) one job in this process — or, under an MPI launcher, on all its ranks
+    together (``comm``: default the launcher's world); returns the exit code (the same on
+    every rank). Rank 0 holds the lock and writes; every rank computes."""
+    team = Team(comm if comm is not None else world())
+    verdict = _refusal(job) if team.root else None
+    verdict = team.bcast(verdict)
     if verdict is not None:
-        if root and verdict == EXIT_DONE:
+        if team.root and verdict != EXIT_LOCKED:
             job.unlock()
         return verdict
     in_loop = [False]
@@ -132,37 +110,37 @@ def _run_job_ranks(job: JobDir, progress, comm) -> int:
         spec = job.spec
         total = int(spec["params"]["time.steps"])
         every = int(spec["run"].get("checkpoint_every") or max(1, total // 10))
-        if root:
+        if team.root:
             state = job.read_state()
             job.update_state(status="running", attempts=int(state.get("attempts") or 0) + 1,
                              host=socket.gethostname(), pid=os.getpid(), heartbeat=time.time(),
-                             total_steps=total, last_error=None, ranks=comm.Get_size(),
+                             total_steps=total, last_error=None, ranks=team.size,
                              scheduler_job_id=_slurm_id() or state.get("scheduler_job_id"))
-        return _run(job, spec, total, every, progress if root else None, comm, in_loop)
+        return _run(job, spec, total, every, progress if team.root else None, team, in_loop)
     except Exception as exc:  # noqa: BLE001 - any failure is recorded and reported
         msg = f"{type(exc).__name__}: {exc}".splitlines()[0]
-        if root:
+        if team.root:
             job.update_state(status="failed", last_error=msg, heartbeat=time.time())
             job.log("failed: " + msg + "\n" + traceback.format_exc())
             print(f"{job.id}: failed: {msg}")
         else:
-            print(f"{job.id}: rank {comm.Get_rank()} failed: {msg}", file=sys.stderr)
-        if in_loop[0]:
+            print(f"{job.id}: rank {team.rank} failed: {msg}", file=sys.stderr)
+        if in_loop[0] and team.size > 1:
             # the other ranks wait in a collective for this one: end them all
             sys.stdout.flush()
-            comm.Abort(EXIT_FAILED)
+            team.abort(EXIT_FAILED)
         return EXIT_FAILED
     finally:
-        if root:
+        if team.root:
             job.unlock()
 
 
-def _load_or_build(job, spec, comm):
-    """The newest valid checkpoint (rank 0 chooses, every rank reads it) or a new build."""
+def _load_or_build(job, spec, team):
+    """The newest valid checkpoint (rank 0 chooses, every rank reads it) or a new build, split
+    over the team's ranks."""
     scenario = SCENARIOS[spec["scenario"]]
-    root = comm is None or comm.Get_rank() == 0
     sim, chosen = None, None
-    ckpts = job.checkpoints() if root else []
+    ckpts = job.checkpoints() if team.root else []
     if ckpts:
         try:
             sim, chosen, skipped = load_newest_valid(ckpts, scenario=spec["scenario"])
@@ -171,20 +149,18 @@ def _load_or_build(job, spec, comm):
             job.log(f"resuming from {os.path.basename(chosen)} at step {sim.step}")
         except CheckpointError as exc:
             job.log(f"no usable checkpoint ({exc}); starting again")
-    if comm is not None:
-        chosen = comm.bcast(chosen, root=0)
-        if chosen is not None and not root:
-            sim = load_checkpoint(chosen, scenario=spec["scenario"])
+    chosen = team.bcast(chosen)
+    if chosen is not None and sim is None:
+        sim = load_checkpoint(chosen, scenario=spec["scenario"])
     if sim is None:
-        if root:
+        if team.root:
             job.series_path.unlink(missing_ok=True)
         sim = scenario.build(spec["params"])
-        if root:
+        if team.root:
             job.log("built the scenario from its parameters")
-    if comm is not None:
-        dims = spec["run"].get("mpi_dims")
-        sim = make_parallel(sim, comm, dims)
-        if root:
+    if team.size > 1:
+        sim = make_parallel(sim, team.comm, spec["run"].get("mpi_dims"))
+        if team.root:
             job.log(f"running on {sim.decomposition.describe()}")
     return sim
 
@@ -197,17 +173,16 @@ class _NoSeries:
         pass
 
 
-def _run(job, spec, total, every, progress, comm=None, in_loop=None) -> int:
-    sim = _load_or_build(job, spec, comm)
-    root = sim.is_root
+def _run(job, spec, total, every, progress, team, in_loop) -> int:
+    sim = _load_or_build(job, spec, team)
+    root = team.root
     if root:
         series = SeriesFile(job.series_path)
         series.truncate_after(sim.step)
         attach(sim, series)
     else:
         series = _NoSeries()
-    if in_loop is not None:
-        in_loop[0] = True
+    in_loop[0] = True
     last_beat = time.time()
     try:
         with _Signals() as sig:
@@ -216,9 +191,8 @@ def _run(job, spec, total, every, progress, comm=None, in_loop=None) -> int:
                 sim.step_once()
                 if progress is not None:
                     progress(sim.step, total)
-                stop = sig.received if comm is None else (
-                    any_rank(comm, sig.received is not None) and (sig.received or "a signal "
-                                                                  "to another rank"))
+                stop = team.any(sig.received is not None) and (
+                    sig.received or "a signal to another rank")
                 if stop:
                     _checkpoint(job, sim, series)
                     if root:
