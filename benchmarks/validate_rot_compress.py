@@ -22,17 +22,8 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-from engine import (  # noqa: E402
-    Domain,
-    FrictionPrms,
-    LinDampingPrms,
-    NRotElasticWallPrms,
-    RotDampingPrms,
-    Simulation,
-    WallLoader,
-)
 from engine.compat.snapshot import read_snapshot  # noqa: E402
-from engine.laws.brittle_beam import BrittleBeamPrms  # noqa: E402
+from engine.scenarios.ucs import replay  # noqa: E402
 
 
 def stress_strain(position: np.ndarray, force: np.ndarray, area=100.0, height=20.0):
@@ -51,33 +42,13 @@ def modulus_and_ucs(strain, stress):
     return e, peak, float(strain[k])
 
 
-def build_from_snapshot(snap) -> Simulation:
-    sim = Simulation(Domain((-20, -20, -20), (20, 20, 20)), 5.0, 0.08, 1e-6, "RotSphere")
-    sim.add_particles(snap["pos"], snap["rad"], mass=snap["mass"], ids=snap["id"],
-                      tags=snap["tag"])
-    kind, bonds = snap["bonds"][0]
-    sim.add_connections(bonds[:, 0], bonds[:, 1], bonds[:, 2])
-    sim.add_wall("bottom_wall", (0, 0, 0), (0, 1, 0))
-    sim.add_wall("top_wall", (0, 20, 0), (0, -1, 0))
-    sim.add_interaction(BrittleBeamPrms("pp_bonds", 100000.0, 0.25, 100.0, 1.0, 1))
-    sim.add_interaction(FrictionPrms("friction", 100000.0, 0.25, 0.4, 0.6))
-    sim.create_exclusion("pp_bonds", "friction")
-    sim.add_interaction(NRotElasticWallPrms("bottom_wall_repel", "bottom_wall", 100000.0))
-    sim.add_interaction(NRotElasticWallPrms("top_wall_repel", "top_wall", 100000.0))
-    sim.add_interaction(LinDampingPrms("damping1", 0.002, 50))
-    sim.add_interaction(RotDampingPrms("damping2", 0.002, 50))
-    sim.pre_step.append(WallLoader(sim, "top_wall", (0, -0.125, 0), 0, 50000))
-    sim.pre_step.append(WallLoader(sim, "bottom_wall", (0, 0.125, 0), 0, 50000))
-    return sim
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("esys_dir")
     ap.add_argument("--steps", type=int, default=250000)
     a = ap.parse_args()
     snap = read_snapshot(os.path.join(a.esys_dir, "snapshot_t=0_1.txt"))
-    sim = build_from_snapshot(snap)
+    sim = replay(snap)
     n_bonds0 = sim.bond_groups[0].n
     pos_rows, force_rows, bonds = [], [], []
     t0 = time.perf_counter()

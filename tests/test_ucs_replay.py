@@ -6,7 +6,6 @@ positions and bond counts line for line, energies and wall forces to 1e-6.
 (The full 250 000-step comparison — Young's modulus and UCS — is benchmarks/validate_rot_compress.)
 """
 import gzip
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -17,10 +16,9 @@ from engine.compat.fieldsavers import (
     WallVectorFieldSaverPrms,
 )
 from engine.compat.snapshot import read_snapshot
+from engine.scenarios.ucs import replay
 
 DATA = Path(__file__).parent / "data" / "esys_replay"
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
-from validate_rot_compress import build_from_snapshot  # noqa: E402
 
 STEPS = 2000
 
@@ -30,7 +28,7 @@ def _esys(name):
 
 
 def test_rot_compress_replay_savers_match_esys(tmp_path):
-    sim = build_from_snapshot(read_snapshot(DATA / "rot_compress_t=0_1.txt.gz"))
+    sim = replay(read_snapshot(DATA / "rot_compress_t=0_1.txt.gz"))
     walls = ["bottom_wall", "top_wall"]
     prms = [
         InteractionScalarFieldSaverPrms("pp_bonds", "count", str(tmp_path / "nbonds.dat"), "SUM",

@@ -96,6 +96,24 @@ def build(p: dict) -> Simulation:
     sim.add_particles(pos, rad)
     id1, id2 = find_connections(pos, rad, sim.particles.id, p["packing.connect_distance"])
     sim.add_connections(id1, id2, 1)
+    _load_sample(sim, p)
+    every = Schedule(0, p["time.steps"], p["time.save_every"])
+    walls = ["bottom_wall", "top_wall"]
+    for name, spec in (
+            ("wall_position", {"kind": "wall_vector", "walls": walls, "field": "Position"}),
+            ("wall_force", {"kind": "wall_vector", "walls": walls, "field": "Force"}),
+            ("bond_count", {"kind": "interaction_scalar", "group": "pp_bonds", "field": "count"}),
+            ("kinetic_energy", {"kind": "particle_scalar", "field": "e_kin"}),
+            ("bond_potential_energy", {"kind": "interaction_scalar", "group": "pp_bonds",
+                                       "field": "potential_energy"})):
+        sim.savers.append(Saver(name, spec, every, None))
+    return sim
+
+
+def _load_sample(sim: Simulation, p: dict) -> None:
+    """rot_compress.py's walls, laws and loaders around the particles and connections (tag 1)
+    already in ``sim``."""
+    h = p["sample.height"]
     sim.add_wall("bottom_wall", (0, 0, 0), (0, 1, 0))
     sim.add_wall("top_wall", (0, h, 0), (0, -1, 0))
     sim.add_interaction(BrittleBeamPrms("pp_bonds", p["bond.youngs_modulus"],
@@ -115,16 +133,23 @@ def build(p: dict) -> Simulation:
     v = p["walls.speed"]
     sim.pre_step.append(WallLoader(sim, "top_wall", (0, -v, 0), 0, p["walls.ramp_steps"]))
     sim.pre_step.append(WallLoader(sim, "bottom_wall", (0, v, 0), 0, p["walls.ramp_steps"]))
-    every = Schedule(0, p["time.steps"], p["time.save_every"])
-    walls = ["bottom_wall", "top_wall"]
-    for name, spec in (
-            ("wall_position", {"kind": "wall_vector", "walls": walls, "field": "Position"}),
-            ("wall_force", {"kind": "wall_vector", "walls": walls, "field": "Force"}),
-            ("bond_count", {"kind": "interaction_scalar", "group": "pp_bonds", "field": "count"}),
-            ("kinetic_energy", {"kind": "particle_scalar", "field": "e_kin"}),
-            ("bond_potential_energy", {"kind": "interaction_scalar", "group": "pp_bonds",
-                                       "field": "potential_energy"})):
-        sim.savers.append(Saver(name, spec, every, None))
+
+
+def replay(snapshot: dict, p: dict | None = None,
+           domain: tuple = ((-20.0, -20.0, -20.0), (20.0, 20.0, 20.0))) -> Simulation:
+    """rot_compress.py around the particles and bonds of an ESyS snapshot
+    (engine.compat.snapshot.read_snapshot: masses, ids and tags as ESyS had them), to replay an
+    ESyS run: ``p`` the resolved parameters (default: this scenario's defaults, the tutorial's
+    values), ``domain`` rot_compress.py's spatial domain. No series are recorded."""
+    if p is None:
+        p = {k: v.default for k, v in SCHEMA.items()}
+    sim = Simulation(Domain(*domain), p["neighbours.grid_spacing"], p["neighbours.verlet_dist"],
+                     p["time.dt"], "RotSphere")
+    sim.add_particles(snapshot["pos"], snapshot["rad"], mass=snapshot["mass"],
+                      ids=snapshot["id"], tags=snapshot["tag"])
+    _, bonds = snapshot["bonds"][0]
+    sim.add_connections(bonds[:, 0], bonds[:, 1], bonds[:, 2])
+    _load_sample(sim, p)
     return sim
 
 
@@ -133,4 +158,4 @@ def sample_geometry(p: dict) -> dict:
     return {"height": p["sample.height"], "area": p["sample.width"] * p["sample.depth"]}
 
 
-__all__ = ["SCHEMA", "SERIES", "build", "check", "sample_geometry"]
+__all__ = ["SCHEMA", "SERIES", "build", "check", "replay", "sample_geometry"]
