@@ -382,39 +382,108 @@ def cancel(targets, root):
             click.echo(f"{j.id}: {j.effective_status()}, nothing to cancel")
 
 
+def _analysis_options(f):
+    """One option per analysis-setting flag of the registered analyses (dembatch/analysis/):
+    --window, --settle, --window-steps, --fit-window, ..."""
+    from dembatch.analysis.registry import settings_by_flag
+    for flag, uses in reversed(list(settings_by_flag().items())):
+        f = click.option(flag, "opt_" + flag[2:].replace("-", "_"), default=None,
+                         metavar=uses[0][1].metavar,
+                         help=" ".join(s.help for _, s in uses))(f)
+    return f
+
+
+def _is_experiment_path(target: str) -> bool:
+    from pathlib import Path
+
+    from dembatch.experiment import FILENAME
+    p = Path(target)
+    return (p.is_dir() and (p / FILENAME).is_file()) or p.suffix == ".toml" or os.sep in target
+
+
 @main.command()
 @click.argument("targets", nargs=-1)
-@click.option("--window", default="0.1,0.5", show_default=True,
-              help="Fractions of the UCS bounding the pre-peak fit of Young's modulus.")
+@_analysis_options
 @ROOT_OPTION
-def analyse(targets, window, root):
-    """Stress-strain curves, UCS, Young's modulus and bond breakage per job and per
-    experiment (TARGETS: experiment names or job ids; default: every experiment)."""
+def analyse(targets, root, **options):
+    """Per-job metrics and per-experiment summaries of done jobs: results.csv, summary.csv,
+    summary.md, analysis.json and PNG plots in <root>/analysis/<experiment>/.
+
+    TARGETS: experiment names, experiment directories (e.g. experiments/shear_sweep) or job
+    ids; default: every experiment. Analysis settings come from these options, else from the
+    experiment's [analysis] table (the directory given, or the one the jobs were made from),
+    else from the defaults; changing them never re-runs a job.
+    """
     from dembatch.analysis import analyse as run_analysis
     from dembatch.analysis import summary_table
+    from dembatch.analysis.registry import ANALYSES, parse_text, settings_by_flag
+    from dembatch.experiment import ExperimentError, load_analysis_table
     from jobs.jobdir import ID_RE, JobRoot
-    try:
-        lo, hi = (float(v) for v in window.split(","))
-        if not 0 <= lo < hi <= 1:
-            raise ValueError
-    except ValueError:
-        _fail(f"--window must be two fractions lo,hi with 0 <= lo < hi <= 1, got {window!r}", 2)
+
+    flags = {"--" + k[4:].replace("_", "-"): v for k, v in options.items() if v is not None}
     r = _root(root)
     jobs = JobRoot(r).jobs()
     if not jobs:
         _fail(f"no jobs in {r}", 1)
-    ids = [t for t in targets if ID_RE.match(t)]
-    names = [t for t in targets if not ID_RE.match(t)] or (
-        [] if ids else sorted({j.spec.get("experiment") for j in jobs}))
     known = {j.spec.get("experiment") for j in jobs}
-    for n in names:
-        if n not in known:
-            _fail(f"no experiment {n!r} in {r} (known: {', '.join(sorted(known))})", 2)
-    outs = []
-    for n in names:
-        outs.append(run_analysis(r, experiment=n, window=(lo, hi)))
+    calls = []              # (label, scenario, keyword arguments of analyse)
+    ids = []
+    for t in targets:
+        if ID_RE.match(t):
+            ids.append(t)
+        elif _is_experiment_path(t):
+            try:
+                table = load_analysis_table(t)
+            except ExperimentError as exc:
+                _fail(str(exc), 2)
+            if table.name not in known:
+                _fail(f"no jobs of experiment {table.name!r} ({table.file}) in {r}; submit it "
+                      f"first", 2)
+            calls.append((table.name, table.scenario,
+                          {"experiment": table.name, "experiment_file": table.file}))
+        elif t in known:
+            calls.append((t, None, {"experiment": t}))
+        else:
+            _fail(f"no experiment {t!r} in {r} (known: {', '.join(sorted(map(str, known)))})",
+                  2)
+    if not targets:
+        calls = [(n, None, {"experiment": n}) for n in sorted(map(str, known))]
     if ids:
-        outs.append(run_analysis(r, job_ids=ids, window=(lo, hi)))
+        calls.append((" ".join(ids), None, {"job_ids": ids}))
+    by_id = {j.id: j for j in jobs}
+    uses = settings_by_flag()
+    for i, (label, scenario, kw) in enumerate(calls):
+        if scenario is None:
+            if "job_ids" in kw:
+                first = by_id.get(kw["job_ids"][0])
+                spec = first.spec if first is not None else {}
+            else:
+                spec = next(j.spec for j in jobs if j.spec.get("experiment") == kw["experiment"])
+            scenario = spec.get("scenario") or "ucs"
+        settings = {}
+        for flag, text in flags.items():
+            for sc, setting in uses.get(flag, ()):
+                if sc == scenario:
+                    try:
+                        settings[setting.name] = setting.check(parse_text(text))
+                    except ValueError as exc:
+                        _fail(f"{flag} {exc}", 2)
+        calls[i] = (label, scenario, dict(kw, settings=settings))
+    scenarios = {sc for _, sc, _ in calls}
+    for flag in flags:
+        owners = sorted({sc for sc, _ in uses.get(flag, ())})
+        if not scenarios & set(owners):
+            _fail(f"{flag} is a setting of {' and '.join(owners)} analyses; the jobs analysed "
+                  f"here are of {', '.join(sorted(scenarios))}", 2)
+    outs = []
+    for label, scenario, kw in calls:
+        if scenario not in ANALYSES:
+            _fail(f"{label}: no analysis for scenario {scenario!r} (only "
+                  f"{', '.join(ANALYSES)})", 2)
+        try:
+            outs.append(run_analysis(r, settings_source="command line", **kw))
+        except (ValueError, FileNotFoundError) as exc:
+            _fail(f"{label}: {exc}" if "job_ids" in kw else str(exc), 2)
     for out in outs:
         click.echo(f"== {out}")
         click.echo(summary_table(out))

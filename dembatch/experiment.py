@@ -1,7 +1,8 @@
 """Experiment files: one ``experiment.toml`` per experiment directory, expanded into points.
 
 An experiment is a scenario (``engine.scenarios.SCENARIOS``), overrides of its defaults, an
-optional sweep (the cartesian product of lists of values) and run settings. Example
+optional sweep (the cartesian product of lists of values), run settings and analysis
+settings. Example
 (``experiments/ucs_sweep/experiment.toml``)::
 
     [experiment]
@@ -33,6 +34,9 @@ optional sweep (the cartesian product of lists of values) and run settings. Exam
     mpi = "pmi2"              # srun --mpi=... for jobs with ranks > 1 ("pmi2" suits the mpich
                               # wheel; a cluster's own MPI may want "pmix")
 
+    [analysis]                # how `dembatch analyse` reads the runs; never part of a job
+    window = [0.1, 0.5]       # ucs: Young's modulus fitted where stress is in [lo, hi] x UCS
+
 That gives 4 points: (cohesion 50, seed 1), (50, 2), (100, 1), (100, 2) — sweep keys in file
 order, the product in ``itertools.product`` order, ``seeds`` / ``replicates`` always last.
 
@@ -41,6 +45,23 @@ Rules: a parameter is either overridden in ``[parameters]`` or swept in ``[sweep
 non-empty and without duplicates; every value is checked against the scenario's ``Param``
 (type — a bool is not a number — and range), and every point as a whole by
 ``engine.scenarios.resolve`` (checks between parameters).
+
+Analysis settings: the ``[analysis]`` table holds the settings of the scenario's analysis
+(each module of ``dembatch/analysis/`` documents its own): ucs ``window = [lo, hi]``
+(fractions of the UCS bounding the modulus fit, default [0.1, 0.5]); shearcell
+``settle_steps = N`` (the steady window of mu_bulk starts N steps after the shear ramp,
+default 10000) and ``window_steps = [first, last]`` (the steady window in steps, ``last`` may
+be ``"end"``; overrides settle_steps); hopper ``fit_window = [lo, hi]`` (fractions of the final
+discharged mass bounding the discharge-rate fit, default [0.2, 0.8]). They are not job
+parameters: changing them changes no job's hash, so re-submitting creates and re-runs nothing,
+and ``dembatch analyse`` picks them up (its options ``--window``, ``--settle``,
+``--window-steps``, ``--fit-window`` override them). A key ``analysis.*`` in ``[parameters]``
+or ``[sweep]`` (where older versions kept ``analysis.settle_steps``, ``analysis.fit_start``
+and ``analysis.fit_end``) is an error saying where it goes now, e.g.
+``experiments/x/experiment.toml: parameters.analysis.settle_steps: analysis settings are not
+job parameters any more; move it to the [analysis] table as settle_steps = 25000``.
+``Experiment.analysis`` holds the validated values given; ``load_analysis_table(path)`` reads
+only what the analysis needs (name, scenario, ``[analysis]``).
 
 ``load_experiment(path)`` reads and validates (it writes nothing) and returns an ``Experiment``;
 anything wrong raises ``ExperimentError`` with one line ``<file>: <key>: <what is wrong and what
@@ -64,13 +85,15 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from dembatch.analysis.registry import ANALYSES, format_value
 from engine.scenarios import SCENARIOS, resolve
-from jobs.jobdir import param_hash
+from jobs.jobdir import LEGACY_ANALYSIS_PREFIX, param_hash
 
-__all__ = ["Experiment", "ExperimentError", "load_experiment", "param_hash", "parse_slurm_time"]
+__all__ = ["AnalysisTable", "Experiment", "ExperimentError", "load_analysis_table",
+           "load_experiment", "param_hash", "parse_slurm_time"]
 
 FILENAME = "experiment.toml"
-TABLES = ("experiment", "parameters", "sweep", "run")
+TABLES = ("experiment", "parameters", "sweep", "run", "analysis")
 EXPERIMENT_KEYS = ("name", "scenario", "description")
 RUN_KEYS = ("ranks", "mpi_dims", "checkpoint_every", "max_parallel", "slurm")
 SLURM_KEYS = ("time", "partition", "account", "signal_seconds", "array_limit", "mpi")
@@ -86,6 +109,17 @@ class ExperimentError(ValueError):
 
 
 @dataclass(frozen=True)
+class AnalysisTable:
+    """The analysis side of an experiment file: its name, scenario and the validated values
+    of its ``[analysis]`` table (only the settings given)."""
+
+    file: Path
+    name: str
+    scenario: str
+    settings: dict
+
+
+@dataclass(frozen=True)
 class Experiment:
     name: str
     directory: Path
@@ -97,6 +131,7 @@ class Experiment:
     run: dict
     description: str = ""
     path: Path | None = field(default=None, compare=False)  # the experiment.toml
+    analysis: dict = field(default_factory=dict)  # the [analysis] settings given (validated)
 
     def run_settings(self, index: int) -> dict:
         """``run`` for point ``index`` with checkpoint_every always an int."""
@@ -250,8 +285,56 @@ class _Loader:
                 hint = "; to vary it, list its values in [sweep]"
             self.fail(f"{section}.{key or name}", f"{exc}{where}{hint}")
 
+    # -------------------------------------------------------------- analysis settings
+    def analysis(self, table: dict, scenario: str) -> dict:
+        """The ``[analysis]`` table checked against the settings of the scenario's
+        registered analysis (dembatch/analysis/)."""
+        a = ANALYSES.get(scenario)
+        settings = a.settings if a is not None else ()
+        if table and not settings:
+            self.fail("analysis", f"scenario {scenario!r} has no analysis settings")
+        self.unknown_keys(table, "analysis", [x.name for x in settings], "analysis setting")
+        out = {}
+        for x in settings:
+            if x.name in table:
+                try:
+                    out[x.name] = x.check(table[x.name])
+                except ValueError as exc:
+                    self.fail(f"analysis.{x.name}", str(exc))
+        return out
+
+    def moved(self, section: str, name: str, value, table: dict) -> None:
+        """An ``analysis.*`` key in [parameters] or [sweep]: where it belongs now."""
+        if not name.startswith(LEGACY_ANALYSIS_PREFIX):
+            return
+        a = ANALYSES.get(self.scenario)
+        settings = a.settings if a is not None else ()
+        what = "analysis settings are not job parameters any more"
+        for x in settings:
+            if name not in x.legacy_keys:
+                continue
+            sample = {k: (v[0] if section == "sweep" and isinstance(v, list) and v else v)
+                      for k, v in table.items() if k in x.legacy_keys}
+            try:
+                shown = format_value(x.check(x.from_legacy(sample)))
+            except (ValueError, TypeError, KeyError):
+                shown = "..."
+            also = (f" ({x.name} replaces {' and '.join(x.legacy_keys)})"
+                    if len(x.legacy_keys) > 1 else "")
+            if section == "sweep":
+                self.fail(f"{section}.{name}",
+                          f"{what} and are not swept; set one value in the [analysis] table, "
+                          f"e.g. {x.name} = {shown}{also}, and give another to dembatch "
+                          f"analyse {x.flag}")
+            self.fail(f"{section}.{name}",
+                      f"{what}; move it to the [analysis] table as {x.name} = {shown}{also}")
+        valid = ", ".join(x.name for x in settings) or "none"
+        self.fail(f"{section}.{name}", f"{what}; analysis settings go in the [analysis] table "
+                                       f"(those of scenario {self.scenario!r}: {valid})")
+
     # -------------------------------------------------------------- the whole file
-    def load(self, data: dict, directory: Path) -> Experiment:
+    def header(self, data: dict, directory: Path) -> tuple[str, str, str]:
+        """Top-level tables and [experiment]: (scenario, name, description)."""
         for k, v in data.items():
             if k not in TABLES:
                 close = difflib.get_close_matches(k, TABLES, n=1)
@@ -265,7 +348,6 @@ class _Loader:
             self.fail("experiment.scenario", f"unknown scenario {scenario!r} "
                                              f"(known: {', '.join(SCENARIOS)})")
         self.scenario = scenario
-        schema = SCENARIOS[scenario].SCHEMA
         name = self.string(exp, "experiment", "name")
         if name is None:
             name = directory.name
@@ -274,16 +356,25 @@ class _Loader:
                                          f"'-' and '.' (not starting with '_', '-' or '.'), "
                                          f"got {name!r}")
         description = self.string(exp, "experiment", "description", default="")
+        return scenario, name, description
+
+    def load(self, data: dict, directory: Path) -> Experiment:
+        scenario, name, description = self.header(data, directory)
+        schema = SCENARIOS[scenario].SCHEMA
 
         raw = self.flatten(self.table(data, "parameters"), "parameters")
-        overrides = {k: self.check(schema, "parameters", k, v) for k, v in raw.items()}
+        overrides = {}
+        for k, v in raw.items():
+            self.moved("parameters", k, v, raw)
+            overrides[k] = self.check(schema, "parameters", k, v)
 
         sweep = self.sweep(self.table(data, "sweep"), schema, overrides)
         points, varied = self.points(scenario, overrides, sweep)
         run = self.run(self.table(data, "run"), points)
+        analysis = self.analysis(self.table(data, "analysis"), scenario)
         return Experiment(name=name, directory=directory, scenario=scenario,
                           overrides=overrides, sweep=sweep, points=points, varied=varied,
-                          run=run, description=description)
+                          run=run, description=description, analysis=analysis)
 
     def sweep(self, table: dict, schema: dict, overrides: dict) -> dict[str, list]:
         seeds = {k: table[k] for k in ("seeds", "replicates") if k in table}
@@ -293,6 +384,7 @@ class _Loader:
                                           "either seeds = [...] or replicates = N")
         out: dict[str, list] = {}
         for k, values in rest.items():
+            self.moved("sweep", k, values, rest)
             self.param(schema, "sweep", k, extra=("seeds", "replicates"))
             out[k] = self.values(schema, k, values)
         if seeds:
@@ -406,9 +498,8 @@ class _Loader:
         return run
 
 
-def load_experiment(path) -> Experiment:
-    """Read and validate an experiment: ``path`` is its directory (holding experiment.toml) or
-    the .toml file itself. Raises ExperimentError (one line naming the file and key)."""
+def _read(path) -> tuple[Path, dict]:
+    """The experiment file of ``path`` (a directory or the .toml itself) and its TOML data."""
     p = Path(path)
     if p.is_dir():
         file = p / FILENAME
@@ -433,6 +524,25 @@ def load_experiment(path) -> Experiment:
                               f"{exc.start}); TOML files must be UTF-8") from None
     except OSError as exc:
         raise ExperimentError(f"{file}: cannot read: {exc.strerror or exc}") from None
+    return file, data
+
+
+def load_experiment(path) -> Experiment:
+    """Read and validate an experiment: ``path`` is its directory (holding experiment.toml) or
+    the .toml file itself. Raises ExperimentError (one line naming the file and key)."""
+    file, data = _read(path)
     exp = _Loader(str(file)).load(data, file.parent.resolve())
     object.__setattr__(exp, "path", file.resolve())
     return exp
+
+
+def load_analysis_table(path) -> AnalysisTable:
+    """Only what the analysis needs of an experiment file (``path``: its directory or the
+    .toml): the name, the scenario and the validated ``[analysis]`` table; the rest of the
+    file is not checked, so an experiment edited after its jobs ran can still be analysed.
+    Raises ExperimentError (one line naming the file and key)."""
+    file, data = _read(path)
+    loader = _Loader(str(file))
+    scenario, name, _ = loader.header(data, file.parent.resolve())
+    settings = loader.analysis(loader.table(data, "analysis"), scenario)
+    return AnalysisTable(file=file.resolve(), name=name, scenario=scenario, settings=settings)

@@ -26,8 +26,8 @@ from pathlib import Path
 
 from engine.atomic import write_bytes_atomic, write_text_atomic
 
-__all__ = ["JobDir", "JobRoot", "ID_RE", "STATUSES", "param_hash", "write_json_atomic",
-           "write_bytes_atomic", "write_text_atomic"]
+__all__ = ["JobDir", "JobRoot", "ID_RE", "STATUSES", "legacy_hash", "param_hash",
+           "write_json_atomic", "write_bytes_atomic", "write_text_atomic"]
 
 STATUSES = ("pending", "running", "interrupted", "done", "failed")
 ID_RE = re.compile(r"^job(\d+)$")
@@ -49,6 +49,21 @@ def param_hash(scenario: str, params: dict) -> str:
     part of a job's identity."""
     text = json.dumps({"scenario": scenario, "params": params}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+#: prefix of the job parameters that older versions kept analysis settings under
+LEGACY_ANALYSIS_PREFIX = "analysis."
+
+
+def legacy_hash(spec: dict) -> str | None:
+    """For a job made by an older version whose params hold analysis settings
+    (``analysis.*`` keys): the hash of its params without them, i.e. the hash the same point
+    has now; None for any other job."""
+    params = spec.get("params") or {}
+    if not any(k.startswith(LEGACY_ANALYSIS_PREFIX) for k in params):
+        return None
+    kept = {k: v for k, v in params.items() if not k.startswith(LEGACY_ANALYSIS_PREFIX)}
+    return param_hash(spec.get("scenario"), kept)
 
 
 class JobDir:
@@ -166,6 +181,18 @@ class JobRoot:
                  if (m := ID_RE.match(p.name)) and (p / "spec.json").exists()]
         return [JobDir(p) for _, p in sorted(found)]
 
+    def of_experiment(self, name: str) -> list[JobDir]:
+        """The jobs whose spec names experiment ``name``, in id order (jobs whose spec cannot
+        be read are left out)."""
+        out = []
+        for j in self.jobs():
+            try:
+                if j.spec.get("experiment") == name:
+                    out.append(j)
+            except (OSError, ValueError):
+                continue
+        return out
+
     def job(self, job_id: str) -> JobDir:
         j = JobDir(self.path / job_id)
         if not ID_RE.match(job_id) or not (j.path / "spec.json").exists():
@@ -177,11 +204,18 @@ class JobRoot:
         return max(nums, default=0) + 1
 
     def create(self, specs: list[dict]) -> tuple[list[JobDir], list[JobDir]]:
-        """Make a job for every spec whose hash is new; returns (created, already there)."""
+        """Make a job for every spec whose hash is new; returns (created, already there).
+        A job of an older version whose params hold ``analysis.*`` keys also answers to the
+        hash of its params without them (:func:`legacy_hash`)."""
         self.path.mkdir(parents=True, exist_ok=True)
         with open(self.path / ".lock", "a+") as lk:
             fcntl.flock(lk.fileno(), fcntl.LOCK_EX)
-            by_hash = {j.spec.get("hash"): j for j in self.jobs()}
+            by_hash = {}
+            for j in self.jobs():
+                by_hash[j.spec.get("hash")] = j
+                legacy = legacy_hash(j.spec)
+                if legacy is not None:
+                    by_hash.setdefault(legacy, j)
             created, existing = [], []
             for spec in specs:
                 if spec["hash"] in by_hash:

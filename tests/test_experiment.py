@@ -417,3 +417,72 @@ def test_bad_slurm_time(tmp_path, value):
 def test_signal_must_be_before_the_time_limit(tmp_path):
     bad(tmp_path, HEAD + '[run.slurm]\ntime = "02:00"\nsignal_seconds = 120\n',
         "run.slurm.signal_seconds", r"less than the time limit \(120 s\)")
+
+
+# ----------------------------------------------------------------------------- analysis
+SHEAR = '[experiment]\nscenario = "shearcell"\n'
+HOPPER = '[experiment]\nscenario = "hopper"\n'
+
+
+def test_analysis_table_is_validated_and_not_part_of_the_points(tmp_path):
+    plain = load_experiment(write(tmp_path, SHEAR, "a"))
+    exp = load_experiment(write(tmp_path, SHEAR + "[analysis]\nsettle_steps = 25000\n"
+                                "window_steps = [40000, \"end\"]\n", "b"))
+    assert exp.analysis == {"settle_steps": 25000, "window_steps": (40000, None)}
+    assert exp.points == plain.points and exp.hashes() == plain.hashes()
+    assert not any(k.startswith("analysis.") for k in exp.points[0])
+    ucs = load_experiment(write(tmp_path, HEAD + "[analysis]\nwindow = [0.2, 0.6]\n", "c"))
+    assert ucs.analysis == {"window": (0.2, 0.6)}
+    hop = load_experiment(write(tmp_path, HOPPER + "[analysis]\nfit_window = [0, 1]\n", "d"))
+    assert hop.analysis == {"fit_window": (0.0, 1.0)}
+
+
+def test_shipped_shear_sweep_has_its_settle_steps_in_analysis():
+    exp = load_experiment(SHIPPED.parents[1] / "shear_sweep")
+    assert exp.analysis == {"settle_steps": 25000}
+
+
+@pytest.mark.parametrize("table, key, what", [
+    ("settle = 3", "analysis.settle", "unknown analysis setting.*did you mean 'settle_steps'"),
+    ("settle_steps = -1", "analysis.settle_steps", "must be an integer >= 0"),
+    ("settle_steps = 2.5", "analysis.settle_steps", "must be an integer >= 0"),
+    ("settle_steps = true", "analysis.settle_steps", "must be an integer >= 0"),
+    ("window_steps = [5, 5]", "analysis.window_steps", r"must be \[first, last\] steps"),
+    ("window_steps = 5", "analysis.window_steps", r"must be \[first, last\] steps"),
+])
+def test_bad_analysis_table(tmp_path, table, key, what):
+    bad(tmp_path, SHEAR + "[analysis]\n" + table + "\n", key, what)
+
+
+def test_bad_analysis_windows(tmp_path):
+    bad(tmp_path, HEAD + "[analysis]\nwindow = [0.5, 0.2]\n", "analysis.window",
+        r"must be two fractions \[lo, hi\] of the UCS with 0 <= lo < hi <= 1, got \[0.5, 0.2\]")
+    bad(tmp_path, HOPPER + "[analysis]\nfit_window = [0.2, 1.5]\n", "analysis.fit_window",
+        "of the final discharged mass")
+    bad(tmp_path, HOPPER + "[analysis]\nwindow = [0.1, 0.5]\n", "analysis.window",
+        "unknown analysis setting in .analysis.*valid: fit_window")
+    bad(tmp_path, "analysis = 3\n" + HOPPER, "analysis", "must be a table")
+
+
+@pytest.mark.parametrize("text, key, what", [
+    (SHEAR + '[parameters]\n"analysis.settle_steps" = 25000\n',
+     "parameters.analysis.settle_steps",
+     "analysis settings are not job parameters any more; move it to the \\[analysis\\] table "
+     "as settle_steps = 25000$"),
+    (SHEAR + "[parameters.analysis]\nsettle_steps = 25000\n",
+     "parameters.analysis.settle_steps", "as settle_steps = 25000$"),
+    (HOPPER + '[parameters]\n"analysis.fit_start" = 0.1\n"analysis.fit_end" = 0.5\n',
+     "parameters.analysis.fit_start",
+     r"as fit_window = \[0.1, 0.5\] \(fit_window replaces analysis.fit_start and "
+     r"analysis.fit_end\)$"),
+    (HOPPER + '[parameters]\n"analysis.fit_end" = 0.9\n',
+     "parameters.analysis.fit_end", r"as fit_window = \[0.2, 0.9\]"),
+    (SHEAR + '[sweep]\n"analysis.settle_steps" = [10000, 25000]\n',
+     "sweep.analysis.settle_steps",
+     r"not job parameters any more and are not swept; set one value in the \[analysis\] "
+     r"table, e.g. settle_steps = 10000, and give another to dembatch analyse --settle$"),
+    (HEAD + '[parameters]\n"analysis.window" = 0.3\n', "parameters.analysis.window",
+     r"analysis settings go in the \[analysis\] table \(those of scenario 'ucs': window\)"),
+])
+def test_analysis_key_in_parameters_says_where_it_moved(tmp_path, text, key, what):
+    bad(tmp_path, text, key, what)

@@ -27,36 +27,29 @@ from engine.mesh import TriMesh, add_mesh
 from engine.savers import Saver, Schedule
 from engine.scenarios.schema import Param
 
-
-def _p(default, kind, lo=None, hi=None, doc="", lo_open=False):
-    return Param(default, kind, lo, hi, doc, lo_open)
-
-
 SCHEMA = {
-    "block.width": _p(10.0, float, 0, None, "width of the (quarter) hopper", True),
-    "block.height": _p(10.0, float, 0, None, "height of the particle block", True),
-    "outlet.size": _p(10.0, float, 0, None, "outlet width of the full hopper (the quarter "
-                                            "model's outlet side is half of it)", True),
-    "packing.min_radius": _p(0.2, float, 0, None, "RandomBoxPacker minRadius", True),
-    "packing.max_radius": _p(0.5, float, 0, None, "RandomBoxPacker maxRadius", True),
-    "packing.max_insert_fails": _p(1000, int, 1, None, "RandomBoxPacker maxInsertFails"),
-    "packing.seed": _p(0, int, 0, None, "packing random seed"),
-    "friction.normal_k": _p(1000.0, float, 0, None, "NRotFriction normalK", True),
-    "friction.shear_k": _p(100.0, float, 0, None, "NRotFriction shearK"),
-    "friction.dynamic_mu": _p(0.6, float, 0, None, "NRotFriction dynamicMu"),
-    "walls.normal_k": _p(1e4, float, 0, None, "wall and mesh normalK", True),
-    "gravity": _p(9.81, float, 0, None, "gravitational acceleration (down -y)", True),
-    "damping.viscosity": _p(0.1, float, 0, None, "LinDamping viscosity", True),
-    "damping.max_iterations": _p(100, int, 1, None, "LinDamping maxIterations"),
-    "time.dt": _p(1e-4, float, 0, None, "time step", True),
-    "time.steps": _p(100000, int, 1, None, "number of steps"),
-    "time.save_every": _p(100, int, 1, None, "series interval (steps)"),
-    "neighbours.grid_spacing": _p(2.5, float, 0, None, "gridSpacing", True),
-    "neighbours.verlet_dist": _p(0.1, float, 0, None, "verletDist", True),
-    "symmetry": _p(4, int, 1, 4, "the model is 1/symmetry of the hopper (analysis scales "
-                                 "the discharge rate by it)"),
-    "analysis.fit_start": _p(0.2, float, 0, 1, "discharged fraction where the rate fit starts"),
-    "analysis.fit_end": _p(0.8, float, 0, 1, "discharged fraction where the rate fit ends"),
+    "block.width": Param(10.0, float, 0, None, "width of the (quarter) hopper", True),
+    "block.height": Param(10.0, float, 0, None, "height of the particle block", True),
+    "outlet.size": Param(10.0, float, 0, None, "outlet width of the full hopper (the quarter "
+                                               "model's outlet side is half of it)", True),
+    "packing.min_radius": Param(0.2, float, 0, None, "RandomBoxPacker minRadius", True),
+    "packing.max_radius": Param(0.5, float, 0, None, "RandomBoxPacker maxRadius", True),
+    "packing.max_insert_fails": Param(1000, int, 1, None, "RandomBoxPacker maxInsertFails"),
+    "packing.seed": Param(0, int, 0, None, "packing random seed"),
+    "friction.normal_k": Param(1000.0, float, 0, None, "NRotFriction normalK", True),
+    "friction.shear_k": Param(100.0, float, 0, None, "NRotFriction shearK"),
+    "friction.dynamic_mu": Param(0.6, float, 0, None, "NRotFriction dynamicMu"),
+    "walls.normal_k": Param(1e4, float, 0, None, "wall and mesh normalK", True),
+    "gravity": Param(9.81, float, 0, None, "gravitational acceleration (down -y)", True),
+    "damping.viscosity": Param(0.1, float, 0, None, "LinDamping viscosity", True),
+    "damping.max_iterations": Param(100, int, 1, None, "LinDamping maxIterations"),
+    "time.dt": Param(1e-4, float, 0, None, "time step", True),
+    "time.steps": Param(100000, int, 1, None, "number of steps"),
+    "time.save_every": Param(100, int, 1, None, "series interval (steps)"),
+    "neighbours.grid_spacing": Param(2.5, float, 0, None, "gridSpacing", True),
+    "neighbours.verlet_dist": Param(0.1, float, 0, None, "verletDist", True),
+    "symmetry": Param(4, int, 1, 4, "the model is 1/symmetry of the hopper (analysis scales "
+                                    "the discharge rate by it)"),
 }
 
 SERIES = {"discharge": "number, mass of particles below the floor (removed ones included)"}
@@ -69,8 +62,6 @@ def check(p: dict) -> None:
     if p["outlet.size"] / 2 > p["block.width"]:
         raise ValueError(f"outlet.size ({p['outlet.size']}) must be at most twice block.width "
                          f"({p['block.width']})")
-    if p["analysis.fit_end"] <= p["analysis.fit_start"]:
-        raise ValueError("analysis.fit_end must be greater than analysis.fit_start")
 
 
 def floor_mesh(width: float, outlet_side: float) -> TriMesh:

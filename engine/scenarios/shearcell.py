@@ -25,38 +25,31 @@ from engine.geometry import random_box_pack
 from engine.savers import Saver, Schedule
 from engine.scenarios.schema import Param
 
-
-def _p(default, kind, lo=None, hi=None, doc="", lo_open=False):
-    return Param(default, kind, lo, hi, doc, lo_open)
-
-
 SCHEMA = {
-    "cell.width": _p(10.0, float, 0, None, "periodic x length", True),
-    "cell.height": _p(10.0, float, 0, None, "distance between the walls", True),
-    "packing.min_radius": _p(0.1, float, 0, None, "RandomBoxPacker minRadius", True),
-    "packing.max_radius": _p(0.5, float, 0, None, "RandomBoxPacker maxRadius", True),
-    "packing.max_insert_fails": _p(1000, int, 1, None, "RandomBoxPacker maxInsertFails"),
-    "packing.seed": _p(0, int, 0, None, "packing random seed"),
-    "particles.density": _p(100.0, float, 0, None, "setParticleDensity Density", True),
-    "friction.normal_k": _p(1000.0, float, 0, None, "NRotFriction normalK", True),
-    "friction.shear_k": _p(100.0, float, 0, None, "NRotFriction shearK"),
-    "friction.dynamic_mu": _p(0.6, float, 0, None, "NRotFriction dynamicMu"),
-    "walls.bond_k": _p(1000.0, float, 0, None, "NRotBondedWall normalK", True),
-    "walls.bond_layer": _p(1.0, float, 0, None, "thickness bonded to each wall", True),
-    "servo.normal_force": _p(1000.0, float, 0, None, "force held on the top wall", True),
-    "servo.ramp_steps": _p(5000, int, 1, None, "ServoWallLoader rampTime"),
-    "shear.speed": _p(0.125, float, 0, None, "bottom wall speed (+x)"),
-    "shear.start_steps": _p(30000, int, 0, None, "steps before the shear starts"),
-    "shear.ramp_steps": _p(10000, int, 1, None, "WallLoader rampTime"),
-    "damping.viscosity": _p(1.0, float, 0, None, "LinDamping viscosity", True),
-    "damping.max_iterations": _p(100, int, 1, None, "LinDamping maxIterations"),
-    "time.dt": _p(0.001, float, 0, None, "time step", True),
-    "time.steps": _p(100000, int, 1, None, "number of steps"),
-    "time.save_every": _p(10, int, 1, None, "series interval (steps)"),
-    "neighbours.grid_spacing": _p(2.5, float, 0, None, "gridSpacing", True),
-    "neighbours.verlet_dist": _p(0.5, float, 0, None, "verletDist", True),
-    "analysis.settle_steps": _p(10000, int, 0, None, "margin after the shear ramp before the "
-                                                     "steady window of mu_bulk"),
+    "cell.width": Param(10.0, float, 0, None, "periodic x length", True),
+    "cell.height": Param(10.0, float, 0, None, "distance between the walls", True),
+    "packing.min_radius": Param(0.1, float, 0, None, "RandomBoxPacker minRadius", True),
+    "packing.max_radius": Param(0.5, float, 0, None, "RandomBoxPacker maxRadius", True),
+    "packing.max_insert_fails": Param(1000, int, 1, None, "RandomBoxPacker maxInsertFails"),
+    "packing.seed": Param(0, int, 0, None, "packing random seed"),
+    "particles.density": Param(100.0, float, 0, None, "setParticleDensity Density", True),
+    "friction.normal_k": Param(1000.0, float, 0, None, "NRotFriction normalK", True),
+    "friction.shear_k": Param(100.0, float, 0, None, "NRotFriction shearK"),
+    "friction.dynamic_mu": Param(0.6, float, 0, None, "NRotFriction dynamicMu"),
+    "walls.bond_k": Param(1000.0, float, 0, None, "NRotBondedWall normalK", True),
+    "walls.bond_layer": Param(1.0, float, 0, None, "thickness bonded to each wall", True),
+    "servo.normal_force": Param(1000.0, float, 0, None, "force held on the top wall", True),
+    "servo.ramp_steps": Param(5000, int, 1, None, "ServoWallLoader rampTime"),
+    "shear.speed": Param(0.125, float, 0, None, "bottom wall speed (+x)"),
+    "shear.start_steps": Param(30000, int, 0, None, "steps before the shear starts"),
+    "shear.ramp_steps": Param(10000, int, 1, None, "WallLoader rampTime"),
+    "damping.viscosity": Param(1.0, float, 0, None, "LinDamping viscosity", True),
+    "damping.max_iterations": Param(100, int, 1, None, "LinDamping maxIterations"),
+    "time.dt": Param(0.001, float, 0, None, "time step", True),
+    "time.steps": Param(100000, int, 1, None, "number of steps"),
+    "time.save_every": Param(10, int, 1, None, "series interval (steps)"),
+    "neighbours.grid_spacing": Param(2.5, float, 0, None, "gridSpacing", True),
+    "neighbours.verlet_dist": Param(0.5, float, 0, None, "verletDist", True),
 }
 
 SERIES = {

@@ -24,39 +24,34 @@ from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.savers import Saver, Schedule
 from engine.scenarios.schema import Param
 
-
-def _p(default, kind, lo=None, hi=None, doc="", lo_open=False):
-    return Param(default, kind, lo, hi, doc, lo_open)
-
-
 SCHEMA = {
-    "sample.width": _p(10.0, float, 0, None, "x extent of the sample", True),
-    "sample.height": _p(20.0, float, 0, None, "y extent (loading direction)", True),
-    "sample.depth": _p(10.0, float, 0, None, "z extent", True),
-    "packing.min_radius": _p(0.4, float, 0, None, "RandomBoxPacker minRadius", True),
-    "packing.max_radius": _p(2.0, float, 0, None, "RandomBoxPacker maxRadius", True),
-    "packing.max_insert_fails": _p(5000, int, 1, None, "RandomBoxPacker maxInsertFails"),
-    "packing.seed": _p(0, int, 0, None, "packing random seed"),
-    "packing.connect_distance": _p(0.005, float, 0, None, "ConnectionFinder maxDist"),
-    "bond.youngs_modulus": _p(1e5, float, 0, None, "BrittleBeam youngsModulus", True),
-    "bond.poissons_ratio": _p(0.25, float, -0.999, 0.499, "BrittleBeam poissonsRatio"),
-    "bond.cohesion": _p(100.0, float, 0, None, "BrittleBeam cohesion", True),
-    "bond.tan_angle": _p(1.0, float, 0, None, "BrittleBeam tanAngle", True),
-    "friction.youngs_modulus": _p(1e5, float, 0, None, "FrictionPrms youngsModulus", True),
-    "friction.poissons_ratio": _p(0.25, float, -0.999, 0.499, "FrictionPrms poissonsRatio"),
-    "friction.dynamic_mu": _p(0.4, float, 0, None, "FrictionPrms dynamicMu"),
-    "friction.static_mu": _p(0.6, float, 0, None, "FrictionPrms staticMu"),
-    "walls.normal_k": _p(1e5, float, 0, None, "NRotElasticWall normalK", True),
-    "walls.speed": _p(0.125, float, 0, None, "speed of each wall (WallLoader vPlate)", True),
-    "walls.ramp_steps": _p(50000, int, 1, None, "WallLoader rampTime (steps)"),
-    "damping.viscosity": _p(0.002, float, 0, None, "LinDamping viscosity", True),
-    "damping.rot_viscosity": _p(0.002, float, 0, None, "RotDamping viscosity", True),
-    "damping.max_iterations": _p(50, int, 1, None, "damping maxIterations"),
-    "time.dt": _p(1e-6, float, 0, None, "time step", True),
-    "time.steps": _p(250000, int, 1, None, "number of steps"),
-    "time.save_every": _p(10, int, 1, None, "series interval (steps)"),
-    "neighbours.grid_spacing": _p(5.0, float, 0, None, "gridSpacing", True),
-    "neighbours.verlet_dist": _p(0.08, float, 0, None, "verletDist", True),
+    "sample.width": Param(10.0, float, 0, None, "x extent of the sample", True),
+    "sample.height": Param(20.0, float, 0, None, "y extent (loading direction)", True),
+    "sample.depth": Param(10.0, float, 0, None, "z extent", True),
+    "packing.min_radius": Param(0.4, float, 0, None, "RandomBoxPacker minRadius", True),
+    "packing.max_radius": Param(2.0, float, 0, None, "RandomBoxPacker maxRadius", True),
+    "packing.max_insert_fails": Param(5000, int, 1, None, "RandomBoxPacker maxInsertFails"),
+    "packing.seed": Param(0, int, 0, None, "packing random seed"),
+    "packing.connect_distance": Param(0.005, float, 0, None, "ConnectionFinder maxDist"),
+    "bond.youngs_modulus": Param(1e5, float, 0, None, "BrittleBeam youngsModulus", True),
+    "bond.poissons_ratio": Param(0.25, float, -0.999, 0.499, "BrittleBeam poissonsRatio"),
+    "bond.cohesion": Param(100.0, float, 0, None, "BrittleBeam cohesion", True),
+    "bond.tan_angle": Param(1.0, float, 0, None, "BrittleBeam tanAngle", True),
+    "friction.youngs_modulus": Param(1e5, float, 0, None, "FrictionPrms youngsModulus", True),
+    "friction.poissons_ratio": Param(0.25, float, -0.999, 0.499, "FrictionPrms poissonsRatio"),
+    "friction.dynamic_mu": Param(0.4, float, 0, None, "FrictionPrms dynamicMu"),
+    "friction.static_mu": Param(0.6, float, 0, None, "FrictionPrms staticMu"),
+    "walls.normal_k": Param(1e5, float, 0, None, "NRotElasticWall normalK", True),
+    "walls.speed": Param(0.125, float, 0, None, "speed of each wall (WallLoader vPlate)", True),
+    "walls.ramp_steps": Param(50000, int, 1, None, "WallLoader rampTime (steps)"),
+    "damping.viscosity": Param(0.002, float, 0, None, "LinDamping viscosity", True),
+    "damping.rot_viscosity": Param(0.002, float, 0, None, "RotDamping viscosity", True),
+    "damping.max_iterations": Param(50, int, 1, None, "damping maxIterations"),
+    "time.dt": Param(1e-6, float, 0, None, "time step", True),
+    "time.steps": Param(250000, int, 1, None, "number of steps"),
+    "time.save_every": Param(10, int, 1, None, "series interval (steps)"),
+    "neighbours.grid_spacing": Param(5.0, float, 0, None, "gridSpacing", True),
+    "neighbours.verlet_dist": Param(0.08, float, 0, None, "verletDist", True),
 }
 
 #: series recorded (name: columns)

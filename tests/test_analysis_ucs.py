@@ -1,4 +1,4 @@
-"""dembatch.analysis on synthetic UCS jobs with known answers (no engine run)."""
+"""dembatch.analysis.ucs on synthetic UCS jobs with known answers (no engine run)."""
 from __future__ import annotations
 
 import csv
@@ -189,7 +189,7 @@ def _sweep(root):
             n += 1
             make_job(root, f"job{n}", cohesion=coh, seed=seed, E0=E[coh] * (1 + 0.1 * seed),
                      eps_peak=peaks[(coh, seed)])
-    make_job(root, "other1", experiment="other")
+    make_job(root, "job9", experiment="other")   # another experiment: left out
     return E, peaks
 
 
@@ -207,7 +207,8 @@ def test_analyse_experiment_writes_everything(tmp_path):
     assert [r["job_id"] for r in rows] == ["job1", "job2", "job3", "job4"]
     expected_cols = ["job_id", "bond.cohesion", "packing.seed", "ucs", "youngs_modulus",
                      "strain_at_peak", "bonds_broken_at_peak", "bonds_broken_end", "status",
-                     "hash", "dembatch_version", "git_commit", "steps", "ranks", "window"]
+                     "hash", "dembatch_version", "git_commit", "steps", "ranks", "window",
+                     "settings", "note"]
     assert list(rows[0])[:len(expected_cols)] == expected_cols
     r3 = rows[2]
     assert float(r3["bond.cohesion"]) == 100.0 and r3["packing.seed"] == "1"
@@ -215,6 +216,7 @@ def test_analyse_experiment_writes_everything(tmp_path):
     assert float(r3["ucs"]) == pytest.approx(3.0e4 * 1.1 * 0.011, rel=1e-12)
     assert r3["status"] == "done" and r3["hash"] == "hash-job3" and r3["window"] == "0.1-0.5"
     assert r3["ranks"] == "1" and r3["git_commit"] == "abc123"
+    assert r3["settings"] == "window=[0.1, 0.5]"
 
     summary = _read_csv(out / "summary.csv")
     assert len(summary) == 2
@@ -257,14 +259,14 @@ def test_analyse_with_unfinished_job(tmp_path):
 
 def test_analyse_job_ids_seed_only_and_out_dir(tmp_path):
     for seed in (1, 2, 3):
-        d = make_job(tmp_path, f"s{seed}", seed=seed, experiment="seeds")
+        d = make_job(tmp_path, f"job{seed}", seed=seed, experiment="seeds")
         spec = json.loads((d / "spec.json").read_text())
         spec["varied"] = {"packing.seed": seed}
         (d / "spec.json").write_text(json.dumps(spec))
-    out = analysis.analyse(tmp_path, job_ids=["s1", "s3"], out_dir=tmp_path / "custom")
+    out = analysis.analyse(tmp_path, job_ids=["job1", "job3"], out_dir=tmp_path / "custom")
     assert out == tmp_path / "custom"
     rows = _read_csv(out / "results.csv")
-    assert [r["job_id"] for r in rows] == ["s1", "s3"]
+    assert [r["job_id"] for r in rows] == ["job1", "job3"]
     assert "bond.cohesion" not in rows[0]
     summary = _read_csv(out / "summary.csv")
     assert len(summary) == 1 and summary[0]["n"] == "2"
