@@ -13,12 +13,10 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
+import resume_scenarios as rs
 
-sys.path.insert(0, str(Path(__file__).parent))
-import resume_scenarios as rs  # noqa: E402
-
-from engine.checkpoint import CheckpointError, load_checkpoint, save_checkpoint  # noqa: E402
-from engine.series import SeriesFile, attach  # noqa: E402
+from engine.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from engine.series import SeriesFile, attach
 
 N = {"ucs": 3000, "shear2d": 1600, "hopper": 2400}
 
@@ -32,6 +30,7 @@ def _straight(name, tmp_path):
     return sim
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ucs", "shear2d", "hopper"])
 def test_resume_in_new_process_is_bit_exact(name, tmp_path):
     straight = _straight(name, tmp_path)
@@ -148,6 +147,7 @@ print("step", sim.getTimeStep(), "wall", "%.17g" % sim.getWallForce("floor")[1])
 """
 
 
+@pytest.mark.slow
 def test_esys_restart_checkpoint_and_load(tmp_path):
     (tmp_path / "s.py").write_text(ESYS_SCRIPT)
     run = [sys.executable, "-m", "dembatch.cli", "esys", "s.py"]

@@ -22,6 +22,7 @@ def test_help(tmp_path):
     assert r.returncode == 0 and "ESyS-Particle" in r.stdout
 
 
+@pytest.mark.slow
 def test_two_particle_example(tmp_path):
     r = dembatch("esys", "--example", "two_particles", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
@@ -33,6 +34,7 @@ def test_two_particle_example(tmp_path):
     assert x_first == pytest.approx(-3.998) and x_last < -6
 
 
+@pytest.mark.slow
 def test_default_job_writes_snapshots(tmp_path):
     r = dembatch("esys", cwd=tmp_path, env={"NSTEPS": "400"})
     assert r.returncode == 0, r.stderr
@@ -98,6 +100,7 @@ def test_esys_package_not_installed():
     assert importlib.util.find_spec("esys") is None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script", ["slope_fail.py", "slope_friction.py",
                                     "slope_friction_floor.py", "slope_friction_walls.py"])
 def test_tutorial_scripts_run(script, tmp_path):
@@ -111,6 +114,7 @@ def test_tutorial_scripts_run(script, tmp_path):
     assert int(snap.read_text().split("\n", 1)[0]) == n
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("script, helpers, outputs", [
     ("rot_compress.py", ["WallLoader.py"], ["nbonds.dat", "ekin.dat", "epot.dat",
                                             "out_Position.dat", "out_Force.dat"]),

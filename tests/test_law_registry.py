@@ -141,10 +141,9 @@ def test_plugin_law_from_an_esys_script(tmp_path):
 
 
 @pytest.mark.mpi
+@pytest.mark.slow
 def test_plugin_law_on_two_ranks(tmp_path):
-    from test_parallel import mpiexec, rel, run
-    if mpiexec() is None:
-        pytest.skip("no mpiexec (pip install mpich)")
+    from test_parallel import rel, run
     # 500 steps: the grains have landed (at 600, chaos has grown a 1e-14 difference to 1e-9)
     one = run("plugin_walton_braun", 500, tmp_path / "one.npz")
     two = run("plugin_walton_braun", 500, tmp_path / "two.npz", 2)

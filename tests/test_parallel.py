@@ -15,24 +15,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dembatch.schedulers import mpiexec
 from engine import Domain
 from engine.parallel import Decomposition, DecompositionError
 from engine.parallel.comm import launched_size
 
 HERE = Path(__file__).parent
 DRIVER = HERE / "mpi_driver.py"
-
-
-def mpiexec() -> str | None:
-    """The launcher the workflow uses, or None where there is none."""
-    from dembatch.schedulers import mpiexec as launcher
-    try:
-        return launcher()
-    except RuntimeError:
-        return None
-
-
-needs_mpi = pytest.mark.skipif(mpiexec() is None, reason="no mpiexec (pip install mpich)")
 
 
 def run(model, steps, out, ranks=1, *extra):
@@ -71,7 +60,8 @@ CASES = {
 }
 
 
-@needs_mpi
+@pytest.mark.mpi
+@pytest.mark.slow
 @pytest.mark.parametrize("model", sorted(CASES))
 def test_one_and_two_ranks_agree(model, tmp_path):
     steps = CASES[model]
@@ -91,7 +81,8 @@ def test_one_and_two_ranks_agree(model, tmp_path):
             assert np.abs(one[k][:, 1:] - two[k][:, 1:]).max() / scale < 1e-8, k
 
 
-@needs_mpi
+@pytest.mark.mpi
+@pytest.mark.slow
 def test_removal_and_bond_breaking_really_happen_in_the_compared_runs(tmp_path):
     """The comparisons above are not vacuous: bonds break and particles leave."""
     ucs = run("ucs", CASES["ucs"], tmp_path / "u.npz", 2)
@@ -100,7 +91,8 @@ def test_removal_and_bond_breaking_really_happen_in_the_compared_runs(tmp_path):
     assert int(hop["n_removed"]) > 0
 
 
-@needs_mpi
+@pytest.mark.mpi
+@pytest.mark.slow
 def test_periodic_x_inside_one_rank_and_three_ranks(tmp_path):
     """Slabs along y: each rank spans the whole periodic x range; and an odd rank count."""
     one = run("shear2d", 1500, tmp_path / "one.npz")
@@ -112,7 +104,8 @@ def test_periodic_x_inside_one_rank_and_three_ranks(tmp_path):
 
 
 # ---------------------------------------------------------------- determinism and resume
-@needs_mpi
+@pytest.mark.mpi
+@pytest.mark.slow
 @pytest.mark.parametrize("model", ["ucs", "shear2d", "hopper"])
 def test_checkpoint_resumes_bit_exact_on_same_ranks_and_correct_on_others(model, tmp_path):
     steps, at = 1200, 500
@@ -206,7 +199,8 @@ def esys(script_dir: Path, script: str, ranks: int, env: dict):
                           text=True, timeout=600)
 
 
-@needs_mpi
+@pytest.mark.mpi
+@pytest.mark.slow
 @pytest.mark.parametrize("script, helpers, outputs", [
     ("rot_compress.py", ["WallLoader.py"], ["nbonds.dat", "ekin.dat", "out_Force.dat"]),
     ("shearcell.py", ["WallLoader.py", "ServoWallLoader.py"], ["ekin.dat", "out_Force.dat",
@@ -234,7 +228,7 @@ def test_esys_tutorial_script_on_two_ranks_matches_one(script, helpers, outputs,
         assert np.abs(a - b).max() <= 1e-9 * np.abs(a).max(), f
 
 
-@needs_mpi
+@pytest.mark.mpi
 def test_esys_mpidimlist_that_does_not_fit_the_ranks_is_one_line_error(tmp_path):
     src = TUTORIAL / "bingle_output.py"
     if not src.exists():

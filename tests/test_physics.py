@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from engine import (
-    Domain,
     FrictionPrms,
     GravityPrms,
     LinDampingPrms,
@@ -20,21 +19,10 @@ from engine import (
     NRotElasticWallPrms,
     NRotFrictionPrms,
     RotDampingPrms,
-    Simulation,
     WallLoader,
 )
 
 ESYS_WALL_PI = 3.141592654  # ESyS's literal pi for the elastic wall stiffness
-
-
-def make_sim(dt=1e-3, particle_type="NRotSphere", two_d=False, periodic_x=False,
-             lo=(-20.0, -20.0, -20.0), hi=(20.0, 20.0, 20.0), grid_spacing=2.5, verlet_dist=0.5):
-    if two_d:
-        lo = (lo[0], lo[1], 0.0)
-        hi = (hi[0], hi[1], 0.0)
-    dom = Domain(lo, hi, periodic_x=periodic_x, two_d=two_d)
-    return Simulation(dom, grid_spacing=grid_spacing, verlet_dist=verlet_dist, dt=dt,
-                      particle_type=particle_type)
 
 
 def slot(sim, pid):
@@ -58,17 +46,7 @@ def overlap(sim, a=0, b=1):
 
 
 # --------------------------------------------------------------------------- (1) momentum
-def head_on(dt=1e-4, k=1000.0, scaling=True, two_d=False, r=(1.0, 1.5), m=(1.0, 2.0),
-            gap=0.2, speed=1.0):
-    sim = make_sim(dt=dt, two_d=two_d)
-    half = 0.5 * (r[0] + r[1] + gap)
-    sim.add_particles(pos=[[-half, 0, 0], [half, 0, 0]], rad=list(r), mass=list(m),
-                      vel=[[speed, 0, 0], [-speed, 0, 0]])
-    sim.add_interaction(NRotElasticPrms(name="e", normalK=k, scaling=scaling))
-    return sim
-
-
-def test_momentum_conserved_nrot_elastic_head_on():
+def test_momentum_conserved_nrot_elastic_head_on(head_on):
     sim = head_on(dt=1e-3)
     p0 = momentum(sim).copy()
     touched = 0
@@ -82,7 +60,7 @@ def test_momentum_conserved_nrot_elastic_head_on():
     assert p.vel[0, 0] < 0 < p.vel[1, 0]
 
 
-def test_momentum_conserved_nrot_friction_oblique():
+def test_momentum_conserved_nrot_friction_oblique(make_sim):
     sim = make_sim(dt=1e-3)
     # offset in y: an oblique impact, the shear spring acts
     sim.add_particles(pos=[[-1.2, 0.6, 0.0], [1.2, -0.6, 0.1]], rad=[1.0, 1.2], mass=[1.0, 3.0],
@@ -105,7 +83,7 @@ def test_momentum_conserved_nrot_friction_oblique():
 
 
 # --------------------------------------------------------------------------- (2) energy
-def test_energy_conserved_through_elastic_collision():
+def test_energy_conserved_through_elastic_collision(head_on):
     sim = head_on(dt=1e-5, k=1000.0)
     k_eff = 1000.0 * (1.0 + 1.5) / 4.0
     e0 = kinetic(sim)
@@ -130,7 +108,7 @@ def test_energy_conserved_through_elastic_collision():
 
 # --------------------------------------------------------------------------- (3) duration
 @pytest.mark.parametrize("two_d,scaling", [(False, True), (False, False), (True, True)])
-def test_collision_duration_matches_linear_spring(two_d, scaling):
+def test_collision_duration_matches_linear_spring(head_on, two_d, scaling):
     dt = 1e-4
     k = 1000.0
     r = (1.0, 1.5)
@@ -175,7 +153,7 @@ def nrot_friction_replica(pos_a, pos_b, vel_a, vel_b, r, kn, ks, mu, s, dt, shea
 
 
 @pytest.mark.parametrize("scaling", [False, True])
-def test_friction_stick_then_slip(scaling):
+def test_friction_stick_then_slip(make_sim, scaling):
     """B is pressed onto A (overlap 0.1) and dragged tangentially at constant speed; both are so
     heavy that their velocities do not change. The shear force must grow by ks_eff |v| dt per step
     (stick), then stay at mu |Fn| (slip)."""
@@ -222,7 +200,7 @@ def test_friction_stick_then_slip(scaling):
     assert inc * (n_stick + 1) > limit[n_stick] * (1 - 1e-3)
 
 
-def test_friction_shear_resets_when_contact_breaks():
+def test_friction_shear_resets_when_contact_breaks(make_sim):
     dt = 1e-3
     kn = ks = 1000.0
     big = 1e14
@@ -248,7 +226,7 @@ def test_friction_shear_resets_when_contact_breaks():
 
 
 # --------------------------------------------------------------------------- (5) rotation
-def test_rot_friction_spins_and_conserves_momenta():
+def test_rot_friction_spins_and_conserves_momenta(make_sim):
     sim = make_sim(dt=2e-4, particle_type="RotSphere")
     r = 1.0
     # B slides over A: large tangential (x) relative velocity, small approach speed
@@ -286,7 +264,7 @@ def test_rot_friction_spins_and_conserves_momenta():
     assert np.abs(p.angvel[:, 2]).min() > 1e-3
 
 
-def test_rot_damping_decays_spin_only():
+def test_rot_damping_decays_spin_only(make_sim):
     sim = make_sim(dt=1e-3, particle_type="RotSphere")
     sim.add_particles(pos=[[0, 0, 0]], rad=[1.0], angvel=[[0, 0, 5.0]], vel=[[1.0, 0, 0]])
     sim.add_interaction(RotDampingPrms("rd", viscosity=2.0))
@@ -297,7 +275,7 @@ def test_rot_damping_decays_spin_only():
 
 
 # --------------------------------------------------------------------------- (6) gravity
-def test_gravity_free_fall_is_symplectic_euler():
+def test_gravity_free_fall_is_symplectic_euler(make_sim):
     dt = 1e-3
     g = (0.3, -9.81, 0.0)
     sim = make_sim(dt=dt)
@@ -346,7 +324,7 @@ def esys_lin_damping_step(v, f, m, visc, dt, max_iter, tol=1e-3):
 
 
 @pytest.mark.parametrize("visc,max_iter", [(0.5, 100), (8.0, 100), (8.0, 3)])
-def test_lin_damping_matches_esys_iteration(visc, max_iter):
+def test_lin_damping_matches_esys_iteration(make_sim, visc, max_iter):
     dt = 0.01
     m = 2.0
     sim = make_sim(dt=dt)
@@ -379,7 +357,7 @@ def test_lin_damping_matches_esys_iteration(visc, max_iter):
 
 
 # --------------------------------------------------------------------------- (8) elastic wall
-def test_ball_bounces_on_elastic_wall():
+def test_ball_bounces_on_elastic_wall(make_sim):
     dt = 1e-4
     k = 1e4
     sim = make_sim(dt=dt)
@@ -410,7 +388,7 @@ def test_ball_bounces_on_elastic_wall():
     assert contact * dt == pytest.approx(t_c, rel=0.02)
 
 
-def test_ball_dropped_with_gravity_rebounds():
+def test_ball_dropped_with_gravity_rebounds(make_sim):
     dt = 1e-4
     sim = make_sim(dt=dt)
     sim.add_wall("floor", (0, 0, 0), (0, 1, 0))
@@ -435,7 +413,7 @@ def test_ball_dropped_with_gravity_rebounds():
     assert sim.particles.vel[0, 1] == pytest.approx(-vy_min, rel=2e-2)
 
 
-def test_elastic_wall_stiffness_2d_is_unscaled():
+def test_elastic_wall_stiffness_2d_is_unscaled(make_sim):
     k = 500.0
     sim = make_sim(dt=1e-3, two_d=True)
     sim.add_wall("floor", (0, 0, 0), (0, 1, 0))
@@ -445,7 +423,7 @@ def test_elastic_wall_stiffness_2d_is_unscaled():
     assert sim.walls["floor"].force[1] == pytest.approx(k * (1.5 - 0.9), rel=1e-12)
 
 
-def test_elastic_wall_one_sided_and_tilted():
+def test_elastic_wall_one_sided_and_tilted(make_sim):
     """Tilted wall: the force is along the wall normal, k_eff (r - dist) n."""
     k = 1e3
     sim = make_sim(dt=1e-3)
@@ -463,7 +441,7 @@ def test_elastic_wall_one_sided_and_tilted():
 
 
 # --------------------------------------------------------------------------- (9) bonded wall
-def test_bonded_wall_spring_constant():
+def test_bonded_wall_spring_constant(make_sim):
     k = 2e3
     r = 0.8
     sim = make_sim(dt=1e-3)
@@ -479,7 +457,7 @@ def test_bonded_wall_spring_constant():
 
 
 
-def test_bonded_particle_follows_wall_loader():
+def test_bonded_particle_follows_wall_loader(make_sim):
     dt = 1e-3
     sim = make_sim(dt=dt)
     sim.add_wall("plate", (0, 5.0, 0), (0, -1, 0))
@@ -510,7 +488,7 @@ def test_bonded_particle_follows_wall_loader():
 
 
 # --------------------------------------------------------------------------- (10) servo
-def test_servo_wall_force_reaches_target():
+def test_servo_wall_force_reaches_target(make_sim):
     dt = 1e-3
     sim = make_sim(dt=dt)
     sim.add_wall("floor", (0, 0, 0), (0, 1, 0))
@@ -535,7 +513,7 @@ def test_servo_wall_force_reaches_target():
     assert np.abs(sim.particles.vel).max() < 1e-3
 
 
-def test_servo_wall_loader_ramps_to_target():
+def test_servo_wall_loader_ramps_to_target(make_sim):
     from engine import ServoWallLoader
     dt = 1e-3
     sim = make_sim(dt=dt)
@@ -560,7 +538,7 @@ def test_servo_wall_loader_ramps_to_target():
 
 
 # --------------------------------------------------------------------------- (11) 2D
-def test_two_d_stays_in_plane():
+def test_two_d_stays_in_plane(make_sim):
     from engine.geometry import random_box_pack
     pos, rad = random_box_pack((-4, -4, 0), (4, 4, 0), 0.3, 0.6, max_insert_fails=200, seed=3)
     assert np.all(pos[:, 2] == 0)
@@ -582,7 +560,7 @@ def test_two_d_stays_in_plane():
     assert touched
 
 
-def test_two_d_rot_friction_torque_only_about_z():
+def test_two_d_rot_friction_torque_only_about_z(make_sim):
     sim = make_sim(dt=1e-3, two_d=True, particle_type="RotSphere")
     sim.add_particles(pos=[[0, 0, 0], [-0.5, 1.9, 0]], rad=[1.0, 1.0],
                       vel=[[0, 0, 0], [1.0, -0.1, 0]])
@@ -594,7 +572,7 @@ def test_two_d_rot_friction_torque_only_about_z():
 
 
 # --------------------------------------------------------------------------- (12) periodic x
-def test_periodic_particle_wraps_round():
+def test_periodic_particle_wraps_round(make_sim):
     dt = 0.01
     sim = make_sim(dt=dt, periodic_x=True, lo=(-5, -5, -5), hi=(5, 5, 5), grid_spacing=1.0)
     sim.add_particles(pos=[[4.5, 0.0, 0.0]], rad=[0.5], vel=[[2.0, 0.0, 0.0]])
@@ -615,7 +593,7 @@ def test_periodic_particle_wraps_round():
     assert xs.max() < 5.0 + 0.25 + 2 * dt * 2.0
 
 
-def test_periodic_pair_across_boundary_repels():
+def test_periodic_pair_across_boundary_repels(make_sim):
     sim = make_sim(dt=1e-3, periodic_x=True, lo=(-5, -5, -5), hi=(5, 5, 5), grid_spacing=1.0)
     sim.add_particles(pos=[[4.6, 0.0, 0.0], [-4.6, 0.0, 0.0]], rad=[0.5, 0.5], ids=[0, 1])
     sim.add_interaction(NRotElasticPrms("e", 1000.0))
@@ -634,7 +612,7 @@ def test_periodic_pair_across_boundary_repels():
     assert sim.n_removed == 0
 
 
-def test_non_periodic_pair_far_apart_does_not_interact():
+def test_non_periodic_pair_far_apart_does_not_interact(make_sim):
     sim = make_sim(dt=1e-3, periodic_x=False, lo=(-5, -5, -5), hi=(5, 5, 5), grid_spacing=1.0)
     sim.add_particles(pos=[[4.6, 0.0, 0.0], [-4.6, 0.0, 0.0]], rad=[0.5, 0.5])
     sim.add_interaction(NRotElasticPrms("e", 1000.0))
@@ -645,7 +623,7 @@ def test_non_periodic_pair_far_apart_does_not_interact():
 
 # --------------------------------------------------------------------------- (13) removal
 @pytest.mark.parametrize("axis,sign", [(0, 1), (1, -1), (2, 1)])
-def test_particle_leaving_domain_is_removed(axis, sign):
+def test_particle_leaving_domain_is_removed(make_sim, axis, sign):
     dt = 0.01
     gs = 1.0
     sim = make_sim(dt=dt, lo=(-5, -5, -5), hi=(5, 5, 5), grid_spacing=gs, verlet_dist=0.5)
@@ -677,7 +655,7 @@ def test_particle_leaving_domain_is_removed(axis, sign):
     assert sim.particles.n == 2
 
 
-def test_particle_inside_padding_is_kept():
+def test_particle_inside_padding_is_kept(make_sim):
     sim = make_sim(dt=0.01, lo=(-5, -5, -5), hi=(5, 5, 5), grid_spacing=1.0, verlet_dist=0.5)
     sim.add_particles(pos=[[4.0, 0, 0]], rad=[0.4], vel=[[1.0, 0, 0]])
     sim.run(190)  # x = 5.9: outside the domain but inside the padding cell

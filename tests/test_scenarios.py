@@ -79,27 +79,18 @@ def _toml(name, steps):
     return TOML.format(name=name, params=params, steps=steps)
 
 
-def _cli(*a, root):
-    return subprocess.run([sys.executable, "-m", "dembatch.cli", *a, "--root", str(root)],
-                          capture_output=True, text=True, timeout=600)
-
-
-def _series(path):
-    with h5py.File(path) as f:
-        return {k: (f[k]["step"][()], f[k]["value"][()]) for k in f}
-
-
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["shearcell", "hopper"])
-def test_scenario_job_resumes_exactly_after_kill(name, tmp_path):
+def test_scenario_job_resumes_exactly_after_kill(name, tmp_path, cli, read_series):
     steps = 20000
     exp = tmp_path / "exp"
     exp.mkdir()
     (exp / "experiment.toml").write_text(_toml(name, steps))
     ref_root, root = tmp_path / "ref", tmp_path / "jobs"
-    assert _cli("submit", str(exp), "--scheduler", "none", root=ref_root).returncode == 0
-    r = _cli("run", "job1", root=ref_root)
+    assert cli("submit", str(exp), "--scheduler", "none", root=ref_root).returncode == 0
+    r = cli("run", "job1", root=ref_root)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert _cli("submit", str(exp), "--scheduler", "none", root=root).returncode == 0
+    assert cli("submit", str(exp), "--scheduler", "none", root=root).returncode == 0
     proc = subprocess.Popen([sys.executable, "-m", "dembatch.cli", "run", "job1", "--root",
                              str(root)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
@@ -112,9 +103,9 @@ def test_scenario_job_resumes_exactly_after_kill(name, tmp_path):
     proc.wait()
     killed_at = json.loads(state.read_text())
     assert killed_at["status"] == "running" and killed_at["step"] < steps  # killed mid-run
-    r = _cli("resume", "--all", root=root)
+    r = cli("resume", "--all", root=root)
     assert r.returncode == 0, r.stdout + r.stderr
-    a, b = _series(ref_root / "job1" / "series.h5"), _series(root / "job1" / "series.h5")
+    a, b = read_series(ref_root / "job1" / "series.h5"), read_series(root / "job1" / "series.h5")
     assert a.keys() == b.keys()
     for k in a:
         assert np.array_equal(a[k][0], b[k][0]) and np.array_equal(a[k][1], b[k][1]), k

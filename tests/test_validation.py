@@ -26,11 +26,6 @@ BAD_POSITIVE = [0.0, -1.0, math.nan, math.inf, "1", None, True]
 BAD_NONNEG = [-1e-9, -1.0, math.nan, -math.inf, "0", None, False]
 
 
-def sim(particle_type="NRotSphere", **kw):
-    return Simulation(Domain((-10, -10, -10), (10, 10, 10)), grid_spacing=2.5, verlet_dist=0.5,
-                      dt=0.001, particle_type=particle_type, **kw)
-
-
 # ------------------------------------------------------------------- law parameter records
 @pytest.mark.parametrize("bad", BAD_POSITIVE)
 @pytest.mark.parametrize("make", [
@@ -129,19 +124,19 @@ def test_bonded_wall_particleTag_integer():
 
 # ------------------------------------------------------------------- simulation set-up
 @pytest.mark.parametrize("bad", [0.0, -0.001, math.nan, "0.1", None])
-def test_dt_must_be_positive(bad):
+def test_dt_must_be_positive(small_sim, bad):
     with pytest.raises(ValueError, match="dt"):
         Simulation(Domain((-1, -1, -1), (1, 1, 1)), 1.0, 0.1, dt=bad)
-    s = sim()
+    s = small_sim()
     with pytest.raises(ValueError, match="dt"):
         s.set_dt(bad)
     assert s.dt == 0.001
 
 
 @pytest.mark.parametrize("bad", ["Sphere", "nrotsphere", "", None])
-def test_unknown_particle_type(bad):
+def test_unknown_particle_type(small_sim, bad):
     with pytest.raises(ValueError, match="particleType"):
-        sim(particle_type=bad)
+        small_sim(particle_type=bad)
 
 
 @pytest.mark.parametrize("kw,name", [({"grid_spacing": 0.0}, "gridSpacing"),
@@ -154,24 +149,24 @@ def test_neighbour_search_parameters(kw, name):
 
 
 @pytest.mark.parametrize("bad", [0.0, -1.0, math.nan])
-def test_radius_must_be_positive(bad):
-    s = sim()
+def test_radius_must_be_positive(small_sim, bad):
+    s = small_sim()
     with pytest.raises(ValueError, match="radius"):
         s.add_particles(pos=[[0, 0, 0], [3, 0, 0]], rad=[1.0, bad], mass=[1.0, 1.0])
     assert s.particles.n == 0  # nothing half-added
 
 
 @pytest.mark.parametrize("bad", [0.0, -2.0, math.nan])
-def test_mass_must_be_positive(bad):
-    s = sim()
+def test_mass_must_be_positive(small_sim, bad):
+    s = small_sim()
     with pytest.raises(ValueError, match="mass"):
         s.add_particles(pos=[[0, 0, 0], [3, 0, 0]], rad=1.0, mass=[bad, 1.0])
     assert s.particles.n == 0
 
 
 @pytest.mark.parametrize("where", [[10.5, 0, 0], [0, -11, 0], [0, 0, 10.001]])
-def test_particle_outside_domain(where):
-    s = sim()
+def test_particle_outside_domain(small_sim, where):
+    s = small_sim()
     with pytest.raises(ValueError, match="outside the spatial domain"):
         s.add_particles(pos=[[0, 0, 0], where], rad=0.5)
     assert s.particles.n == 0
@@ -184,13 +179,13 @@ def test_particle_outside_non_periodic_y_of_periodic_domain():
         s.add_particles(pos=[[0, 10.5, 0]], rad=0.5)
 
 
-def test_non_finite_position():
+def test_non_finite_position(small_sim):
     with pytest.raises(ValueError, match="position"):
-        sim().add_particles(pos=[[0, math.nan, 0]], rad=0.5)
+        small_sim().add_particles(pos=[[0, math.nan, 0]], rad=0.5)
 
 
-def test_duplicate_particle_id():
-    s = sim()
+def test_duplicate_particle_id(small_sim):
+    s = small_sim()
     s.add_particles(pos=[[0, 0, 0]], rad=0.5, ids=[7])
     with pytest.raises(ValueError, match="particle id 7"):
         s.add_particles(pos=[[3, 0, 0]], rad=0.5, ids=[7])
@@ -199,9 +194,9 @@ def test_duplicate_particle_id():
     assert s.particles.n == 1
 
 
-def test_negative_particle_id():
+def test_negative_particle_id(small_sim):
     with pytest.raises(ValueError, match="particle id"):
-        sim().add_particles(pos=[[0, 0, 0]], rad=0.5, ids=[-1])
+        small_sim().add_particles(pos=[[0, 0, 0]], rad=0.5, ids=[-1])
 
 
 @pytest.mark.parametrize("second", [
@@ -211,57 +206,57 @@ def test_negative_particle_id():
     LinDampingPrms("g", viscosity=1.0),
     NRotElasticWallPrms("g", "floor", 1.0),
 ])
-def test_duplicate_group_name(second):
-    s = sim()
+def test_duplicate_group_name(small_sim, second):
+    s = small_sim()
     s.add_wall("floor", (0, -5, 0), (0, 1, 0))
     s.add_interaction(NRotElasticPrms("g", normalK=1.0))
     with pytest.raises(ValueError, match="'g'"):
         s.add_interaction(second)
 
 
-def test_only_one_damping_of_a_kind():
-    s = sim()
+def test_only_one_damping_of_a_kind(small_sim):
+    s = small_sim()
     s.add_interaction(LinDampingPrms("d1", 1.0))
     with pytest.raises(ValueError, match="LinDampingPrms"):
         s.add_interaction(LinDampingPrms("d2", 1.0))
 
 
-def test_duplicate_wall_name():
-    s = sim()
+def test_duplicate_wall_name(small_sim):
+    s = small_sim()
     s.add_wall("floor", (0, 0, 0), (0, 1, 0))
     with pytest.raises(ValueError, match="floor"):
         s.add_wall("floor", (0, 1, 0), (0, 1, 0))
 
 
 @pytest.mark.parametrize("normal", [(0, 0, 0), (0.0, -0.0, 0.0)])
-def test_zero_wall_normal(normal):
+def test_zero_wall_normal(small_sim, normal):
     with pytest.raises(ValueError, match="normal"):
-        sim().add_wall("w", (0, 0, 0), normal)
+        small_sim().add_wall("w", (0, 0, 0), normal)
 
 
 @pytest.mark.parametrize("normal", [(0, 1), (0, math.nan, 1)])
-def test_bad_wall_normal(normal):
+def test_bad_wall_normal(small_sim, normal):
     with pytest.raises(ValueError, match="normal"):
-        sim().add_wall("w", (0, 0, 0), normal)
+        small_sim().add_wall("w", (0, 0, 0), normal)
 
 
-def test_wall_normal_is_normalised():
-    w = sim().add_wall("w", (0, 0, 0), (0, 3, 4))
+def test_wall_normal_is_normalised(small_sim):
+    w = small_sim().add_wall("w", (0, 0, 0), (0, 3, 4))
     assert w.normal.tolist() == pytest.approx([0, 0.6, 0.8])
 
 
 @pytest.mark.parametrize("prms", [NRotElasticWallPrms("w", "nowall", 1.0),
                                   NRotBondedWallPrms("w", "nowall", 1.0, 2)])
-def test_wall_group_with_unknown_wall(prms):
-    s = sim()
+def test_wall_group_with_unknown_wall(small_sim, prms):
+    s = small_sim()
     s.add_wall("floor", (0, 0, 0), (0, 1, 0))
     with pytest.raises(ValueError, match="nowall"):
         s.add_interaction(prms)
     assert s.wall_groups == []
 
 
-def test_wall_operations_with_unknown_names():
-    s = sim()
+def test_wall_operations_with_unknown_names(small_sim):
+    s = small_sim()
     s.add_wall("floor", (0, 0, 0), (0, 1, 0))
     with pytest.raises(ValueError, match="nowall"):
         s.move_wall_by("nowall", (0, 1, 0))
@@ -277,8 +272,8 @@ def test_wall_operations_with_unknown_names():
                                      ({"start_time": 1.5}, "startTime"),
                                      ({"ramp_time": 0}, "rampTime"),
                                      ({"ramp_time": -2}, "rampTime")])
-def test_loader_steps(kw, name):
-    s = sim()
+def test_loader_steps(small_sim, kw, name):
+    s = small_sim()
     s.add_wall("floor", (0, 0, 0), (0, 1, 0))
     s.add_interaction(NRotElasticWallPrms("fw", "floor", 1.0))
     with pytest.raises(ValueError, match=name):
@@ -293,13 +288,13 @@ def test_loader_steps(kw, name):
     FrictionPrms("fr", 1.0, 0.25, 0.5, 0.6),
     RotFrictionPrms("rf", 1.0, 0.5, 0.6, 1.0),
 ], ids=["RotDamping", "RotElastic", "Friction", "RotFriction"])
-def test_rotational_laws_need_rotsphere(prms):
-    s = sim()
+def test_rotational_laws_need_rotsphere(small_sim, prms):
+    s = small_sim()
     with pytest.raises(ValueError, match="RotSphere"):
         s.add_interaction(prms)
     with pytest.raises(ValueError, match=type(prms).__name__):
         s.add_interaction(prms)
-    sim("RotSphere").add_interaction(prms)  # fine there
+    small_sim("RotSphere").add_interaction(prms)  # fine there
 
 
 @pytest.mark.parametrize("lo,hi,axis", [((0, -1, -1), (-1, 1, 1), "x"),
