@@ -13,12 +13,13 @@ import time
 from pathlib import Path
 
 import numpy as np
-from test_parallel import mpiexec, needs_mpi
+import pytest
 from test_workflow import TINY, cli, series, state
 
+from dembatch.schedulers import mpiexec
 from jobs.runner import EXIT_INTERRUPTED
 
-pytestmark = needs_mpi
+pytestmark = [pytest.mark.mpi, pytest.mark.slow]
 
 
 def experiment(tmp_path, steps, ranks, name) -> Path:
