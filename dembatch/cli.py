@@ -10,6 +10,7 @@ from importlib import resources
 import click
 
 from dembatch import __version__
+from dembatch.schedulers import SCHEDULERS
 
 EXAMPLES = ("granular_pile", "two_particles")
 
@@ -132,30 +133,38 @@ def _fail(msg: str, code: int = 1):
     sys.exit(code)
 
 
-def _run_local(root, jobs, max_parallel, ranks=None) -> None:
-    from dembatch.schedulers import LocalScheduler
-    from jobs.runner import EXIT_DONE
+def _dispatch(r, name, jobs, run, **settings) -> None:
+    """Hand ``jobs`` to scheduler ``name`` (settings: experiment, pretend, max_parallel,
+    ranks); print what it says; exit 1 if it refuses or a job it ran did not finish."""
+    from dembatch.schedulers import get_scheduler
+    sched = get_scheduler(name)(r, echo=click.echo)
     if not jobs:
-        click.echo("nothing to run")
+        click.echo(sched.nothing_to_do)
         return
     try:
-        codes = LocalScheduler(root, max_parallel, echo=click.echo, ranks=ranks).run(jobs)
+        out = sched.submit(jobs, run, **settings)
     except KeyboardInterrupt:
         sys.exit(130)
-    except RuntimeError as exc:
+    except (RuntimeError, ValueError) as exc:
         _fail(str(exc))
-    bad = {j: c for j, c in codes.items() if c != EXIT_DONE}
+    if out.message:
+        click.echo(out.message)
+    bad = out.not_done()
     if bad:
         _fail("not done: " + ", ".join(f"{j} (exit {c})" for j, c in sorted(bad.items())))
 
 
+def _scheduler_help() -> str:
+    return "; ".join(f"{n}: {cls.summary}" for n, cls in SCHEDULERS.items()) + \
+        "; none: only create the job directories (for cron)."
+
+
 @main.command()
 @click.argument("experiment_dir", type=click.Path())
-@click.option("--scheduler", type=click.Choice(["local", "slurm", "none"]), default="local",
-              show_default=True, help="local: run now; slurm: an sbatch job array; none: only "
-                                      "create the job directories (for cron).")
-@click.option("--pretend", is_flag=True, help="With --scheduler slurm: print the sbatch script "
-                                              "instead of submitting it.")
+@click.option("--scheduler", type=click.Choice([*SCHEDULERS, "none"]), default="local",
+              show_default=True, help=_scheduler_help())
+@click.option("--pretend", is_flag=True, help="Show what would be run or queued (slurm: the "
+                                              "sbatch script) instead of doing it.")
 @click.option("-j", "--max-parallel", type=click.IntRange(min=1), default=None,
               help="Jobs at once (local; default: the experiment's run.max_parallel).")
 @ROOT_OPTION
@@ -178,29 +187,18 @@ def submit(experiment_dir, scheduler, pretend, max_parallel, root):
         (j.path / "cancel").unlink(missing_ok=True)
     if scheduler == "none":
         return
-    if scheduler == "local":
-        _run_local(r, todo, max_parallel or exp.run.get("max_parallel"))
-        return
-    from dembatch.schedulers import SlurmScheduler, slurm_queue
-    queue = slurm_queue()
-
-    def queued(j) -> bool:
-        sid = j.read_state().get("scheduler_job_id")
-        if not sid:
-            return False
-        if queue is None:            # squeue unavailable: do not risk a second submission
-            return j.effective_status() != "interrupted" or j.is_locked()
-        return sid in queue or j.is_locked()
-
-    todo = [j for j in todo if not queued(j)]
-    if not todo:
-        click.echo("nothing to submit: every job is done, running or already queued")
-        return
-    try:
-        out = SlurmScheduler(r).submit(exp.name, todo, exp.run, pretend=pretend)
-    except (RuntimeError, ValueError) as exc:
-        _fail(str(exc))
-    click.echo(out if pretend else f"submitted SLURM job array {out} ({len(todo)} tasks)")
+    from dembatch.schedulers import Owners
+    owners = Owners(r, echo=click.echo)
+    free = []
+    for j in todo:                   # never queue a job twice, in this scheduler or another
+        held = owners.holder(j)
+        if held is None:
+            free.append(j)
+        elif held.name != scheduler:
+            click.echo(f"{j.id}: already queued by {held.name} "
+                       f"({held.view(j, owners.queue(held.name))}), left alone")
+    _dispatch(r, scheduler, free, exp.run, experiment=exp.name, pretend=pretend,
+              max_parallel=max_parallel)
 
 
 def _select(r, job_ids, all_):
@@ -245,7 +243,7 @@ def resume(job_ids, all_, max_parallel, ranks, root):
         else:
             (j.path / "cancel").unlink(missing_ok=True)
             todo.append(j)
-    _run_local(r, todo, max_parallel, ranks)
+    _dispatch(r, "local", todo, {}, max_parallel=max_parallel, ranks=ranks)
 
 
 @main.command()
@@ -284,19 +282,20 @@ def status(experiment, as_json, root):
     import json
     import time
 
-    from dembatch.schedulers import slurm_queue
+    from dembatch.schedulers import Owners
     from jobs.jobdir import JobRoot
     rows = []
-    all_jobs = JobRoot(_root(root)).jobs()
-    queue = slurm_queue() if any(j.read_state().get("scheduler_job_id") for j in all_jobs) \
-        else {}
-    for j in all_jobs:
+    r = _root(root)
+    owners = Owners(r)
+    queueing = [n for n, cls in SCHEDULERS.items() if cls.keeps_queue]
+    for j in JobRoot(r).jobs():
         spec = j.spec
         if experiment and spec.get("experiment") != experiment:
             continue
         st = j.read_state()
         total = st.get("total_steps") or spec["params"].get("time.steps") or 1
         age = time.time() - st["checkpoint_time"] if st.get("checkpoint_time") else None
+        sched, view = owners.view(j, st)
         rows.append({"job_id": j.id, "experiment": spec.get("experiment"),
                      "varied": spec.get("varied", {}), "status": j.effective_status(),
                      "progress": round(100.0 * (st.get("step") or 0) / total, 1),
@@ -304,56 +303,59 @@ def status(experiment, as_json, root):
                      "checkpoint_age_s": None if age is None else round(age, 1),
                      "attempts": st.get("attempts"), "scheduler_job_id":
                      st.get("scheduler_job_id"), "last_error": st.get("last_error"),
-                     "slurm": _slurm_view(st.get("scheduler_job_id"), queue)})
+                     "scheduler": sched, "scheduler_view": view,
+                     # the view also under the scheduler's own name ("slurm": ..., as before)
+                     **{n: view if n == sched else None for n in queueing}})
     if as_json:
         click.echo(json.dumps(rows, indent=1))
         return
     if not rows:
         click.echo("no jobs" + (f" of experiment {experiment}" if experiment else ""))
         return
-    slurm = any(r["scheduler_job_id"] for r in rows)
+    # one column for the schedulers' view, named after the scheduler if only one holds jobs
+    names = sorted({row["scheduler"] for row in rows if row["scheduler"]})
+    column = (names[0] if len(names) == 1 else "scheduler") if names else None
     click.echo(f"{'job':8s} {'experiment':14s} {'status':12s} {'progress':>8s} {'step':>9s} "
-               f"{'ckpt age':>9s}  " + ("slurm            " if slurm else "") + "varied")
-    for r in rows:
-        age = "-" if r["checkpoint_age_s"] is None else f"{r['checkpoint_age_s']:.0f}s"
-        varied = " ".join(f"{k}={v}" for k, v in r["varied"].items())
-        sl = f"{(r['slurm'] or '-')[:16]:16s} " if slurm else ""
-        click.echo(f"{r['job_id']:8s} {str(r['experiment'])[:14]:14s} {r['status']:12s} "
-                   f"{r['progress']:7.1f}% {r['step']:9d} {age:>9s}  {sl}{varied}")
+               f"{'ckpt age':>9s}  " + (f"{column:16s} " if column else "") + "varied")
+    for row in rows:
+        age = "-" if row["checkpoint_age_s"] is None else f"{row['checkpoint_age_s']:.0f}s"
+        varied = " ".join(f"{k}={v}" for k, v in row["varied"].items())
+        sv = f"{(row['scheduler_view'] or '-')[:16]:16s} " if column else ""
+        click.echo(f"{row['job_id']:8s} {str(row['experiment'])[:14]:14s} {row['status']:12s} "
+                   f"{row['progress']:7.1f}% {row['step']:9d} {age:>9s}  {sv}{varied}")
 
 
-def _slurm_view(sid, queue) -> str | None:
-    """SLURM's word on a job's task: its squeue state, "gone" once it left the queue, or
-    "unknown" when squeue did not answer."""
-    if not sid:
-        return None
-    if queue is None:
-        return "unknown"
-    return f"{sid} {queue[sid]}" if sid in queue else f"{sid} gone"
+def _mark_command(name: str) -> None:
+    """The hidden ``<name>-mark JOB TASK``: record the task of scheduler ``name`` that will
+    continue a job (what the scheduler's own scripts call, e.g. the sbatch script)."""
+    @main.command(f"{name}-mark", hidden=True)
+    @click.argument("job_id")
+    @click.argument("scheduler_job_id")
+    @ROOT_OPTION
+    def mark(job_id, scheduler_job_id, root):
+        from dembatch.schedulers import get_scheduler
+        from jobs.jobdir import JobRoot
+        r = _root(root)
+        try:
+            job = JobRoot(r).job(job_id)
+        except KeyError as exc:
+            _fail(str(exc.args[0]), 2)
+        get_scheduler(name)(r).mark(job, scheduler_job_id)
 
 
-@main.command("slurm-mark", hidden=True)
-@click.argument("job_id")
-@click.argument("scheduler_job_id")
-@ROOT_OPTION
-def slurm_mark(job_id, scheduler_job_id, root):
-    """Record the SLURM task that will continue a job (used by the sbatch script)."""
-    from jobs.jobdir import JobRoot
-    JobRoot(_root(root)).job(job_id).update_state(scheduler_job_id=scheduler_job_id)
+for _name, _cls in SCHEDULERS.items():
+    if _cls.keeps_queue:
+        _mark_command(_name)
 
 
 @main.command()
 @click.argument("targets", nargs=-1, required=True)
 @ROOT_OPTION
 def cancel(targets, root):
-    """Stop jobs (TARGETS: job ids or experiment names): queued SLURM tasks are scancel'ed,
-    a running runner gets SIGTERM and checkpoints (resume continues it)."""
-    import shutil
-    import signal as sig
-    import socket
-    import subprocess
-
-    from dembatch.schedulers import slurm_queue
+    """Stop jobs (TARGETS: job ids or experiment names): queued tasks are taken out of their
+    scheduler's queue (SLURM: scancel), a running runner gets SIGTERM and checkpoints (resume
+    continues it)."""
+    from dembatch.schedulers import Owners
     from jobs.jobdir import JobRoot
     jr = JobRoot(_root(root))
     jobs = [j for j in jr.jobs() if j.id in targets or j.spec.get("experiment") in targets]
@@ -361,24 +363,13 @@ def cancel(targets, root):
                                              for j in jobs)]
     if unknown:
         _fail(f"no job or experiment {', '.join(unknown)} in {jr.path}", 2)
-    queue = slurm_queue() or {}
-    scancel = shutil.which("scancel")
+    owners = Owners(jr.path)
     for j in jobs:
         (j.path / "cancel").write_text("cancelled by dembatch cancel\n")
-        st = j.read_state()
-        sid = st.get("scheduler_job_id")
-        if sid and sid in queue and scancel:
-            subprocess.run([scancel, sid], capture_output=True, timeout=30)
-            if not j.is_locked():
-                j.update_state(scheduler_job_id=None)
-            click.echo(f"{j.id}: SLURM task {sid} cancelled")
-        if j.is_locked() and st.get("pid") and st.get("host") == socket.gethostname():
-            try:
-                os.kill(int(st["pid"]), sig.SIGTERM)
-                click.echo(f"{j.id}: runner {st['pid']} asked to checkpoint and stop")
-            except ProcessLookupError:
-                pass
-        elif not (sid and sid in queue):
+        done = owners.cancel(j)
+        for line in done:
+            click.echo(f"{j.id}: {line}")
+        if not done:
             click.echo(f"{j.id}: {j.effective_status()}, nothing to cancel")
 
 

@@ -4,8 +4,9 @@
   spec.json        frozen at creation: job_id, experiment, scenario, params (resolved), varied,
                    hash, run settings, dembatch version, git commit, created
   state.json       changing: status (pending / running / interrupted / done / failed), step,
-                   total_steps, attempts, heartbeat, host, pid, scheduler_job_id, last_error,
-                   checkpoint_step, checkpoint_time
+                   total_steps, attempts, heartbeat, host, pid, scheduler (the name of the
+                   scheduler that queued it; none with a scheduler_job_id: SLURM),
+                   scheduler_job_id, last_error, checkpoint_step, checkpoint_time
   lock             held (flock) by a live runner; the kernel releases it when the process dies
   ckpt_<step>.h5   the last two checkpoints
   series.h5        the saver series
@@ -194,8 +195,9 @@ class JobRoot:
                 write_json_atomic(tmp / "state.json", {
                     "status": "pending", "step": 0,
                     "total_steps": int(spec["params"].get("time.steps", 0)), "attempts": 0,
-                    "heartbeat": None, "host": None, "pid": None, "scheduler_job_id": None,
-                    "last_error": None, "checkpoint_step": None, "checkpoint_time": None})
+                    "heartbeat": None, "host": None, "pid": None, "scheduler": None,
+                    "scheduler_job_id": None, "last_error": None, "checkpoint_step": None,
+                    "checkpoint_time": None})
                 os.replace(tmp, self.path / job_id)
                 j = JobDir(self.path / job_id)
                 by_hash[spec["hash"]] = j
