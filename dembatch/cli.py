@@ -231,7 +231,7 @@ def resume(job_ids, all_, max_parallel, ranks, root):
         raise click.UsageError("give job ids or --all")
     r = _root(root)
     jobs = _select(r, job_ids, all_)
-    todo = []
+    todo, refused = [], []
     for j in jobs:
         st = j.effective_status()
         if j.is_locked():
@@ -240,10 +240,16 @@ def resume(job_ids, all_, max_parallel, ranks, root):
             click.echo(f"{j.id}: done")
         elif all_ and (j.path / "cancel").exists():
             click.echo(f"{j.id}: cancelled; resume it by name to continue")
+        elif problem := j.spec_problem():
+            click.echo(f"error: {problem}", err=True)      # never run an edited spec
+            refused.append(j.id)
         else:
             (j.path / "cancel").unlink(missing_ok=True)
             todo.append(j)
-    _dispatch(r, "local", todo, {}, max_parallel=max_parallel, ranks=ranks)
+    if todo or not refused:
+        _dispatch(r, "local", todo, {}, max_parallel=max_parallel, ranks=ranks)
+    if refused:
+        sys.exit(2)
 
 
 @main.command()

@@ -41,6 +41,17 @@ def test_a_hand_edited_spec_is_refused(tmp_path):
     assert not list(job.path.glob("ckpt_*.h5")) and not (job.path / "series.h5").exists()
 
 
+def test_resume_refuses_an_edited_spec_with_one_line(tmp_path, cli):
+    job = _job(tmp_path)
+    spec = json.loads((job.path / "spec.json").read_text())
+    spec["params"]["time.steps"] = 60
+    (job.path / "spec.json").write_text(json.dumps(spec))
+    r = cli("resume", job.id, root=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip().count("\n") == 0 and "was edited" in r.stderr
+    assert json.loads((job.path / "state.json").read_text())["status"] == "pending"
+
+
 def test_an_intact_spec_runs(tmp_path):
     job = _job(tmp_path)
     r = _run(tmp_path, job)

@@ -56,6 +56,7 @@ def status(root, env=None) -> dict[str, dict]:
     return {row["job_id"]: row for row in json.loads(r.stdout)}
 
 
+@pytest.mark.slow
 def test_submit_queues_pending_jobs_once_and_records_the_scheduler(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=STEPS, cohesions=(50.0, 100.0))
@@ -90,6 +91,7 @@ def test_pretend_queues_nothing(tmp_path):
     assert state(root / "job1").get("scheduler") is None
 
 
+@pytest.mark.slow
 def test_cancel_takes_queued_tasks_out_and_submit_queues_them_again(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=STEPS, cohesions=(50.0, 100.0))
@@ -111,6 +113,7 @@ def test_cancel_takes_queued_tasks_out_and_submit_queues_them_again(tmp_path):
     assert queue(root) == []
 
 
+@pytest.mark.slow
 def test_running_the_queue_finishes_the_jobs_and_a_done_job_is_never_queued_again(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=STEPS, cohesions=(50.0, 100.0))
@@ -131,6 +134,7 @@ def test_running_the_queue_finishes_the_jobs_and_a_done_job_is_never_queued_agai
     assert "nothing to submit" in r.stdout and queue(root) == []
 
 
+@pytest.mark.slow
 def test_unreadable_queue_shows_unknown_and_risks_no_second_submission(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=STEPS)
@@ -210,6 +214,7 @@ class ScriptScheduler(Scheduler):
         return None        # nothing to take back (a running runner is stopped by the local one)
 
 
+@pytest.mark.slow
 def test_a_new_scheduler_needs_only_submit_query_and_cancel(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=STEPS)
@@ -239,6 +244,7 @@ def test_local_pretend_runs_nothing(tmp_path):
     assert state(root / "job1")["status"] == "pending"
 
 
+@pytest.mark.slow
 def test_cancel_stops_a_running_task_and_it_is_not_queued_again(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=200000)
@@ -261,6 +267,7 @@ def test_cancel_stops_a_running_task_and_it_is_not_queued_again(tmp_path):
     assert st["status"] == "interrupted" and 0 < st["checkpoint_step"] < 200000
 
 
+@pytest.mark.slow
 def test_an_interrupted_task_goes_back_into_the_queue(tmp_path):
     """Like a SLURM task signalled before its time limit: the runner checkpoints, exits with
     EXIT_INTERRUPTED, and a new task continues the job until it is done."""

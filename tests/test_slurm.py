@@ -31,7 +31,7 @@ def _slurm_up() -> str | None:
 
 
 REASON = _slurm_up()
-pytestmark = pytest.mark.skipif(REASON is not None, reason=REASON or "")
+pytestmark = [pytest.mark.slurm, pytest.mark.skipif(REASON is not None, reason=REASON or "")]
 
 TOML = """
 [experiment]
@@ -98,6 +98,7 @@ def reference(tmp_path, name, steps, mu, **kw):
     return series(root / "job1" / "series.h5")
 
 
+@pytest.mark.slow
 def test_array_runs_every_job_and_no_duplicates(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, "arr", 20000, (0.4, 0.6))
@@ -116,6 +117,7 @@ def test_array_runs_every_job_and_no_duplicates(tmp_path):
     assert "nothing to submit" in third.stdout                 # done: never again
 
 
+@pytest.mark.slow
 def test_time_limit_checkpoint_and_continue_until_done(tmp_path):
     # a block that jams on a small outlet keeps its ~1600 particles: ~100 s of work on this
     # kind of machine, while SLURM signals each allocation within its first 30 s
@@ -137,6 +139,8 @@ def test_time_limit_checkpoint_and_continue_until_done(tmp_path):
         assert np.array_equal(ref[k][0], got[k][0]) and np.array_equal(ref[k][1], got[k][1]), k
 
 
+@pytest.mark.mpi
+@pytest.mark.slow
 def test_two_rank_job_under_srun_continues_across_allocations_bit_identical(tmp_path):
     """ranks = 2: the array task runs `srun --mpi=pmi2 --ntasks=2`; SLURM's SIGUSR1 reaches
     both ranks through srun, they checkpoint together, and the new allocation continues (on 2
@@ -164,6 +168,7 @@ def test_two_rank_job_under_srun_continues_across_allocations_bit_identical(tmp_
         assert np.array_equal(ref[k][0], got[k][0]) and np.array_equal(ref[k][1], got[k][1]), k
 
 
+@pytest.mark.slow
 def test_cancel_stops_a_running_task(tmp_path):
     # a block that jams on a small outlet: minutes of work, so it is still running when
     # cancelled (a draining hopper empties and then runs its remaining steps in seconds)

@@ -79,6 +79,7 @@ def state(job_dir: Path) -> dict:
     return json.loads((job_dir / "state.json").read_text())
 
 
+@pytest.mark.slow
 def test_submit_is_idempotent_and_adds_only_new_points(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, cohesions=(50.0, 100.0))
@@ -118,6 +119,7 @@ def _reference(tmp_path, steps):
     return series(root / "job1")
 
 
+@pytest.mark.slow
 def test_kill9_then_resume_gives_identical_series(tmp_path):
     steps = 30000
     ref = _reference(tmp_path, steps)
@@ -147,6 +149,7 @@ def test_kill9_then_resume_gives_identical_series(tmp_path):
     assert again.returncode == 0 and "already done" in again.stdout
 
 
+@pytest.mark.slow
 def test_sigterm_checkpoints_and_second_runner_is_refused(tmp_path):
     steps = 30000
     ref = _reference(tmp_path, steps)
@@ -208,6 +211,7 @@ def test_every_command_has_help(cmd, tmp_path):
     assert r.returncode == 0 and "Usage" in r.stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGUSR1, signal.SIGINT])
 def test_usr1_and_int_checkpoint_and_exit_75(sig, tmp_path):
     root = tmp_path / "jobs"
@@ -228,6 +232,7 @@ def test_usr1_and_int_checkpoint_and_exit_75(sig, tmp_path):
     assert (root / "job1" / f"ckpt_{st['checkpoint_step']:012d}.h5").exists()
 
 
+@pytest.mark.slow
 def test_ctrl_c_on_local_submit_checkpoints_every_job(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=200000, cohesions=(50.0, 100.0))
