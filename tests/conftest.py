@@ -12,15 +12,13 @@ Fixtures:
   cli           runs ``python -m dembatch.cli ...`` in a subprocess (``root=`` adds --root)
   read_series   a job's series.h5 as {name: (steps, values)}
   mpiexec       the launcher the workflow uses (skips the test where there is none)
-This directory is on sys.path while the tests run (pytest's rootdir-relative import), so the
-shared model modules (resume_scenarios.py, plugin_law.py, analysis_jobs.py) import plainly.
+Plain helpers for module-level code are in helpers.py. This directory is on sys.path while the
+tests run (pytest's default import mode), so the shared modules (helpers.py,
+resume_scenarios.py, plugin_law.py, analysis_jobs.py) import plainly.
 """
 from __future__ import annotations
 
-import subprocess
-import sys
-
-import h5py
+import helpers
 import pytest
 
 from engine import Domain, Simulation
@@ -87,29 +85,16 @@ def head_on(make_sim):
     return make
 
 
-def run_cli(*args, root=None, timeout=600, **kw) -> subprocess.CompletedProcess:
-    """``python -m dembatch.cli ARGS [--root ROOT]``, output captured as text."""
-    cmd = [sys.executable, "-m", "dembatch.cli", *map(str, args)]
-    if root is not None:
-        cmd += ["--root", str(root)]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, **kw)
-
-
 @pytest.fixture
 def cli():
-    """``cli(*args, root=None, timeout=600, **subprocess_kwargs)``: see run_cli."""
-    return run_cli
-
-
-def series_of(path) -> dict:
-    """{series name: (steps, values)} of a series.h5 (a job's, or its path)."""
-    with h5py.File(path) as f:
-        return {k: (f[k]["step"][()], f[k]["value"][()]) for k in f}
+    """``cli(*args, root=None, timeout=600, env=None)``: helpers.cli."""
+    return helpers.cli
 
 
 @pytest.fixture
 def read_series():
-    return series_of
+    """``read_series(path)``: helpers.series (a series.h5 or a job directory)."""
+    return helpers.series
 
 
 @pytest.fixture

@@ -15,7 +15,8 @@ import sys
 import time
 
 import pytest
-from test_workflow import experiment, state
+from helpers import cli, state
+from test_workflow import experiment
 
 from dembatch.schedulers import (
     SCHEDULERS,
@@ -32,12 +33,6 @@ from jobs.jobdir import JobRoot
 from jobs.runner import EXIT_INTERRUPTED
 
 STEPS = 400          # a tiny UCS sample: about 2 s per job, start-up included
-
-
-def cli(*args, root, env=None):
-    return subprocess.run([sys.executable, "-m", "dembatch.cli", *args, "--root", str(root)],
-                          capture_output=True, text=True, timeout=120,
-                          env=None if env is None else dict(os.environ, **env))
 
 
 def run_fake_queue(root, *extra):

@@ -8,13 +8,12 @@ from __future__ import annotations
 import json
 import shutil
 import subprocess
-import sys
 import time
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pytest
+from helpers import cli, series
 
 
 def _slurm_up() -> str | None:
@@ -63,11 +62,6 @@ def experiment(tmp_path, name, steps, mus=(0.6,), width=6.0, outlet=8.0, ranks=1
     return d
 
 
-def cli(*args, root, timeout=600):
-    return subprocess.run([sys.executable, "-m", "dembatch.cli", *args, "--root", str(root)],
-                          capture_output=True, text=True, timeout=timeout)
-
-
 def status(root):
     return json.loads(cli("status", "--json", root=root).stdout)
 
@@ -80,11 +74,6 @@ def wait_done(root, n, timeout):
             return st
         time.sleep(2)
     raise AssertionError(f"jobs not done after {timeout} s: {status(root)}")
-
-
-def series(path):
-    with h5py.File(path) as f:
-        return {k: (f[k]["step"][()], f[k]["value"][()]) for k in f}
 
 
 def reference(tmp_path, name, steps, mu, **kw):

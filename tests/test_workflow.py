@@ -13,9 +13,9 @@ import sys
 import time
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pytest
+from helpers import cli, popen, series, state
 
 from jobs.runner import EXIT_INTERRUPTED, EXIT_LOCKED
 
@@ -58,25 +58,6 @@ def experiment(tmp_path, steps=3000, cohesions=(100.0,), name="tiny") -> Path:
     text = TINY.replace("STEPS", str(steps)).replace("COHESIONS", json.dumps(list(cohesions)))
     (d / "experiment.toml").write_text(text.replace('name = "tiny"', f'name = "{name}"'))
     return d
-
-
-def cli(*args, root, **kw):
-    return subprocess.run([sys.executable, "-m", "dembatch.cli", *args, "--root", str(root)],
-                          capture_output=True, text=True, timeout=600, **kw)
-
-
-def popen(*args, root):
-    return subprocess.Popen([sys.executable, "-m", "dembatch.cli", *args, "--root", str(root)],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-
-
-def series(job_dir: Path) -> dict:
-    with h5py.File(job_dir / "series.h5") as f:
-        return {k: (f[k]["step"][()], f[k]["value"][()]) for k in f}
-
-
-def state(job_dir: Path) -> dict:
-    return json.loads((job_dir / "state.json").read_text())
 
 
 @pytest.mark.slow

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_workflow import TINY, cli, series, state
+from helpers import cli, series, state
+from test_workflow import TINY
 
 from dembatch.schedulers import mpiexec
 from jobs.runner import EXIT_INTERRUPTED

@@ -1,0 +1,40 @@
+"""Plain helpers the workflow tests share (conftest.py offers them as fixtures too): run the
+real CLI in a subprocess, read a job's series and state."""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import h5py
+
+
+def cli(*args, root=None, timeout=600, env=None, **kw) -> subprocess.CompletedProcess:
+    """``python -m dembatch.cli ARGS [--root ROOT]``, output captured as text; ``env``: extra
+    environment variables."""
+    cmd = [sys.executable, "-m", "dembatch.cli", *map(str, args)]
+    if root is not None:
+        cmd += ["--root", str(root)]
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout,
+                          env=None if env is None else dict(os.environ, **env), **kw)
+
+
+def popen(*args, root) -> subprocess.Popen:
+    """The same, started in the background (stdout and stderr piped)."""
+    return subprocess.Popen([sys.executable, "-m", "dembatch.cli", *map(str, args), "--root",
+                             str(root)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def series(path) -> dict:
+    """{series name: (steps, values)} of a series.h5, or of the one in a job directory."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "series.h5"
+    with h5py.File(path) as f:
+        return {k: (f[k]["step"][()], f[k]["value"][()]) for k in f}
+
+
+def state(job_dir) -> dict:
+    return json.loads((Path(job_dir) / "state.json").read_text())
