@@ -36,6 +36,15 @@ def test_every_shipped_law_is_registered_once_with_its_esys_name():
     assert LAWS["RotFrictionPrms"].rotational_only and LAWS["RotDampingPrms"].single
 
 
+def test_the_worked_example_of_docs_extending_is_this_law():
+    """docs/extending.md shows tests/plugin_law.py's kernel and record as they are."""
+    import re
+    doc = (HERE.parent / "docs" / "extending.md").read_text(encoding="utf-8")
+    section = doc.split("## Add an interaction law\n", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"^```python\n(.*?)^```$", section, flags=re.M | re.S)
+    assert "@law(" in block and block in Path(plugin_law.__file__).read_text(encoding="utf-8")
+
+
 def test_registration_is_checked():
     with pytest.raises(ValueError, match="category"):
         law("pairs")

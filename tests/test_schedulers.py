@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import json
 import os
-import shlex
+import re
 import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 from helpers import cli, state
@@ -23,10 +24,8 @@ from dembatch.schedulers import (
     FakeScheduler,
     Owners,
     Scheduler,
-    Submission,
     get_scheduler,
     register,
-    runner_command,
     scheduler_name,
 )
 from jobs.jobdir import JobRoot
@@ -183,30 +182,15 @@ def test_the_cli_choices_are_the_registry(tmp_path):
         Scheduler(tmp_path)                                 # abstract: one shape for all
 
 
-class ScriptScheduler(Scheduler):
-    """docs/extending.md's example: write the jobs' runner commands to a shell script, to be
-    run later (or elsewhere)."""
-    name = "script"
-    summary = "write a shell script that runs the jobs"
-    keeps_queue = False
-    nothing_to_do = "nothing to write"
-
-    def submit(self, jobs, run, *, experiment=None, pretend=False, max_parallel=None,
-               ranks=None):
-        n = int(ranks or run.get("ranks", 1))
-        text = "\n".join(["#!/bin/sh", "set -e"] + [
-            shlex.join(runner_command(j.id, self.root, n)) for j in jobs]) + "\n"
-        if pretend:
-            return Submission(text)
-        path = self.root / f"{experiment or 'jobs'}.sh"
-        path.write_text(text)
-        return Submission(f"wrote {path}: sh {path} runs {len(jobs)} jobs")
-
-    def query(self):
-        return {}          # keeps no queue: nothing ever waits here
-
-    def cancel(self, job, queue):
-        return None        # nothing to take back (a running runner is stopped by the local one)
+def doc_scheduler():
+    """The worked example of docs/extending.md's "Add a scheduler", run as written (it
+    registers itself); returns its class."""
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "extending.md").read_text("utf-8")
+    section = doc.split("## Add a scheduler\n", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"^```python\n(.*?)^```$", section, flags=re.M | re.S)
+    ns = {"__name__": "dembatch.schedulers.script"}
+    exec(compile(block, "docs/extending.md", "exec"), ns)
+    return ns["ScriptScheduler"]
 
 
 @pytest.mark.slow
@@ -214,8 +198,9 @@ def test_a_new_scheduler_needs_only_submit_query_and_cancel(tmp_path):
     root = tmp_path / "jobs"
     exp = experiment(tmp_path, steps=STEPS)
     assert cli("submit", str(exp), "--scheduler", "none", root=root).returncode == 0
-    register(ScriptScheduler)
+    script_scheduler = doc_scheduler()
     try:
+        assert SCHEDULERS["script"] is script_scheduler
         job = JobRoot(root).job("job1")
         out = get_scheduler("script")(root).submit([job], {}, experiment="tiny")
         assert out.message.startswith("wrote ") and out.not_done() == {}
