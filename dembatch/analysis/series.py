@@ -75,6 +75,18 @@ def align(steps_a: np.ndarray, steps_b: np.ndarray) -> tuple[np.ndarray, np.ndar
     return common, ia, ib
 
 
+def wall_rows(series) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(steps, wall positions, wall forces) at the steps both ``wall_position`` and
+    ``wall_force`` recorded (6 columns each: bottom x y z, top x y z); ValueError if none."""
+    series = as_series(series)
+    ps, pos = get_series(series, "wall_position", 6)
+    fs, force = get_series(series, "wall_force", 6)
+    steps, ip, iforce = align(ps, fs)
+    if len(steps) == 0:
+        raise ValueError("wall_position and wall_force have no step in common (empty series?)")
+    return steps, pos[ip], force[iforce]
+
+
 def param(params: Mapping, name: str, default=None) -> float:
     """A parameter as a float (``default`` if absent; KeyError if absent without default)."""
     if name in params and params[name] is not None:

@@ -32,7 +32,7 @@ from dembatch.analysis.registry import (
     register,
     step_window,
 )
-from dembatch.analysis.series import align, as_series, get_series, param, read_series
+from dembatch.analysis.series import param, read_series, wall_rows
 
 __all__ = ["DEFAULT_SETTLE_STEPS", "shear_curve", "shear_metrics", "shear_window"]
 
@@ -75,13 +75,7 @@ def shear_curve(series, params: Mapping) -> dict:
     (int64), ``time`` (step * dt), ``mu``, ``f_shear``, ``f_normal``, ``shear_strain``,
     ``top_y``, ``bottom_x`` (unwrapped).
     """
-    series = as_series(series)
-    ps, pos = get_series(series, "wall_position", 6)
-    fs, force = get_series(series, "wall_force", 6)
-    steps, ip, iforce = align(ps, fs)
-    if len(steps) == 0:
-        raise ValueError("wall_position and wall_force have no step in common (empty series?)")
-    pos, force = pos[ip], force[iforce]
+    steps, pos, force = wall_rows(series)
     dt = param(params, "time.dt")
     height = param(params, "cell.height")
     if not height > 0:

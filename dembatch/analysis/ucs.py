@@ -19,7 +19,7 @@ import numpy as np
 
 from dembatch.analysis.plots import job_label, new_figure, no_jobs, save_png
 from dembatch.analysis.registry import Analysis, Setting, fraction_window, register
-from dembatch.analysis.series import align, as_series, get_series, read_series
+from dembatch.analysis.series import align, get_series, read_series, wall_rows
 
 __all__ = ["DEFAULT_WINDOW", "ucs_curve", "ucs_metrics"]
 
@@ -67,13 +67,7 @@ def ucs_curve(series, params: Mapping) -> tuple[np.ndarray, np.ndarray, np.ndarr
     Rows are matched on their step numbers (only steps present in both series are used).
     Returns ``(strain, stress, steps)``, float64, float64, int64 arrays of equal length.
     """
-    series = as_series(series)
-    ps, pos = get_series(series, "wall_position", 6)
-    fs, force = get_series(series, "wall_force", 6)
-    steps, ip, iforce = align(ps, fs)
-    if len(steps) == 0:
-        raise ValueError("wall_position and wall_force have no step in common (empty series?)")
-    pos, force = pos[ip], force[iforce]
+    steps, pos, force = wall_rows(series)
     area = float(params["sample.width"]) * float(params["sample.depth"])
     if not area > 0:
         raise ValueError(f"cross-section width*depth must be > 0, got {area}")
