@@ -238,3 +238,18 @@ def test_unbonded_friction_unaffected_without_exclusion():
     g = sim.add_interaction(NRotFrictionPrms("f", 1000.0, 0.6, 100.0))
     sim.run(1)
     assert g.keys.shape[0] == 1
+
+
+def test_an_unbonded_group_can_exclude_another(make_sim):
+    """createExclusion with a pair group as the excluder: the second group skips every pair of
+    the first (it used to fail: a pair group's keys were taken for a method)."""
+    from engine import NRotElasticPrms
+    sim = make_sim(dt=1e-3)
+    sim.add_particles(pos=[[-0.9, 0, 0], [0.9, 0, 0], [3.0, 0, 0]], rad=1.0)
+    sim.add_interaction(NRotElasticPrms("elastic", 1000.0))
+    sim.add_interaction(NRotFrictionPrms("friction", 1000.0, 0.5, 100.0))
+    sim.create_exclusion("elastic", "friction")
+    sim.run(10)
+    assert sim.group("elastic").keys.shape[0] == 2            # 0-1 and 1-2 in the Verlet list
+    assert sim.group("friction").keys.shape[0] == 0           # both excluded
+    assert sim.particles.vel[0, 0] < 0 < sim.particles.vel[1, 0]   # the elastic one acts
