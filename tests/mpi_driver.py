@@ -17,13 +17,12 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+# run as a script, this file's directory (tests/) is sys.path[0]
+from resume_scenarios import SCENARIOS, STATE_FIELDS
+from test_scenarios import SMALL
 
-from resume_scenarios import SCENARIOS, STATE_FIELDS  # noqa: E402
-from test_scenarios import SMALL  # noqa: E402
-
-from engine.checkpoint import load_checkpoint, save_checkpoint  # noqa: E402
-from engine.parallel import make_parallel, world  # noqa: E402
+from engine.checkpoint import load_checkpoint, save_checkpoint
+from engine.parallel import make_parallel, world
 
 
 def mixed_rot():
