@@ -126,10 +126,10 @@ class NRotBondedWallPrms:
     particleTag: int
 
     def __post_init__(self):
-        law = "NRotBondedWallPrms"
-        check_name(law, self.name)
-        check_name(law, self.wallName)
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        who = "NRotBondedWallPrms"
+        check_name(who, self.name)
+        check_name(who, self.wallName)
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
         tag = self.particleTag
         if not isinstance(tag, (int, np.integer)) or isinstance(tag, bool):
-            raise ValueError(f"{law}: particleTag must be an integer, got {self.particleTag!r}")
+            raise ValueError(f"{who}: particleTag must be an integer, got {self.particleTag!r}")

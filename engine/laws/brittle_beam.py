@@ -196,20 +196,20 @@ class BrittleBeamPrms:
     state_width = 4
 
     def __post_init__(self):
-        law = "BrittleBeamPrms"
-        check_name(law, self.name)
+        who = "BrittleBeamPrms"
+        check_name(who, self.name)
         for f in ("youngsModulus", "cohesion", "tanAngle", "truncated"):
-            object.__setattr__(self, f, check_positive(law, f, getattr(self, f)))
+            object.__setattr__(self, f, check_positive(who, f, getattr(self, f)))
         nu = self.poissonsRatio
         if isinstance(nu, bool) or not isinstance(nu, (int, float)) or not -1.0 < nu < 0.5:
-            raise ValueError(f"{law}: poissonsRatio must be in (-1, 0.5), got {nu!r}")
+            raise ValueError(f"{who}: poissonsRatio must be in (-1, 0.5), got {nu!r}")
         object.__setattr__(self, "poissonsRatio", float(nu))
         for f in ("beta1", "beta2"):
             v = getattr(self, f)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or v < 0:
-                raise ValueError(f"{law}: {f} must be >= 0, got {v!r}")
+                raise ValueError(f"{who}: {f} must be >= 0, got {v!r}")
         if isinstance(self.tag, bool) or not isinstance(self.tag, (int, np.integer)):
-            raise ValueError(f"{law}: tag must be an integer, got {self.tag!r}")
+            raise ValueError(f"{who}: tag must be an integer, got {self.tag!r}")
 
     def constants(self, pos1, pos2, rad1, rad2, two_d: bool) -> np.ndarray:
         """Per-bond constants (kr, ks, kb, kt, Fn_max, Fs_max, Mt_max, Mb_max) for bonds made

@@ -50,14 +50,14 @@ class NRotBondPrms:
     state_width = 2
 
     def __post_init__(self):
-        law = "NRotBondPrms"
-        check_name(law, self.name)
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        who = "NRotBondPrms"
+        check_name(who, self.name)
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
         object.__setattr__(self, "breakDistance",
-                           check_positive(law, "breakDistance", self.breakDistance))
-        object.__setattr__(self, "scaling", check_bool(law, "scaling", self.scaling))
+                           check_positive(who, "breakDistance", self.breakDistance))
+        object.__setattr__(self, "scaling", check_bool(who, "scaling", self.scaling))
         if isinstance(self.tag, bool) or not isinstance(self.tag, (int, np.integer)):
-            raise ValueError(f"{law}: tag must be an integer, got {self.tag!r}")
+            raise ValueError(f"{who}: tag must be an integer, got {self.tag!r}")
 
     def constants(self, pos1, pos2, rad1, rad2, two_d: bool) -> np.ndarray:
         r0 = rad1 + rad2

@@ -56,8 +56,8 @@ class NRotElasticPrms:
 
     def __post_init__(self):
         check_name("NRotElasticPrms", self.name)
-        law = "NRotElasticPrms"
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        who = "NRotElasticPrms"
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
         object.__setattr__(self, "scaling", check_bool("NRotElasticPrms", "scaling", self.scaling))
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:

@@ -82,12 +82,12 @@ class NRotFrictionPrms:
     scaling: bool = False
 
     def __post_init__(self):
-        law = "NRotFrictionPrms"
-        check_name(law, self.name)
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
-        object.__setattr__(self, "shearK", check_nonneg(law, "shearK", self.shearK))
-        object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
-        object.__setattr__(self, "scaling", check_bool(law, "scaling", self.scaling))
+        who = "NRotFrictionPrms"
+        check_name(who, self.name)
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
+        object.__setattr__(self, "shearK", check_nonneg(who, "shearK", self.shearK))
+        object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "scaling", check_bool(who, "scaling", self.scaling))
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         nrot_friction_forces(p.pos, p.vel, p.rad, pi, pj, self.normalK, self.shearK,

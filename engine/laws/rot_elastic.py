@@ -26,8 +26,8 @@ class RotElasticPrms:
 
     def __post_init__(self):
         check_name("RotElasticPrms", self.name)
-        law = "RotElasticPrms"
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        who = "RotElasticPrms"
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
         object.__setattr__(self, "scaling", check_bool("RotElasticPrms", "scaling", self.scaling))
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:

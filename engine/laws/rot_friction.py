@@ -120,17 +120,17 @@ class FrictionPrms:
     staticMu: float
 
     def __post_init__(self):
-        law = "FrictionPrms"
-        check_name(law, self.name)
+        who = "FrictionPrms"
+        check_name(who, self.name)
         object.__setattr__(self, "youngsModulus",
-                           check_positive(law, "youngsModulus", self.youngsModulus))
-        nu = check_finite(law, "poissonsRatio", self.poissonsRatio)
+                           check_positive(who, "youngsModulus", self.youngsModulus))
+        nu = check_finite(who, "poissonsRatio", self.poissonsRatio)
         if not -1.0 < nu < 0.5:
-            raise ValueError(f"{law}: poissonsRatio must be in (-1, 0.5), "
+            raise ValueError(f"{who}: poissonsRatio must be in (-1, 0.5), "
                              f"got {self.poissonsRatio!r}")
         object.__setattr__(self, "poissonsRatio", float(nu))
-        object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
-        object.__setattr__(self, "staticMu", check_nonneg(law, "staticMu", self.staticMu))
+        object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
 
     @property
     def shear_modulus(self) -> float:
@@ -159,13 +159,13 @@ class RotFrictionPrms:
     scaling: bool = True
 
     def __post_init__(self):
-        law = "RotFrictionPrms"
-        check_name(law, self.name)
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
-        object.__setattr__(self, "shearK", check_nonneg(law, "shearK", self.shearK))
-        object.__setattr__(self, "dynamicMu", check_nonneg(law, "dynamicMu", self.dynamicMu))
-        object.__setattr__(self, "staticMu", check_nonneg(law, "staticMu", self.staticMu))
-        object.__setattr__(self, "scaling", check_bool(law, "scaling", self.scaling))
+        who = "RotFrictionPrms"
+        check_name(who, self.name)
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
+        object.__setattr__(self, "shearK", check_nonneg(who, "shearK", self.shearK))
+        object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
+        object.__setattr__(self, "scaling", check_bool(who, "scaling", self.scaling))
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         scaled = self.scaling and not ctx.two_d

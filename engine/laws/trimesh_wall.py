@@ -365,12 +365,12 @@ def trimesh_forces(pos, rad, nodes, tris, normals, edges, edge_tris, corner_star
 
 
 # ---------------------------------------------------------------- group and parameters
-def _mesh(sim, name: str, law: str):
+def _mesh(sim, name: str, who: str):
     meshes = getattr(sim, "meshes", {})
     try:
         return meshes[name]
     except KeyError:
-        raise ValueError(f"{law}: no mesh named {name!r} (meshes: "
+        raise ValueError(f"{who}: no mesh named {name!r} (meshes: "
                          f"{', '.join(meshes) or 'none'})") from None
 
 
@@ -447,9 +447,9 @@ class NRotElasticTriMeshPrms:
     normalK: float
 
     def __post_init__(self):
-        law = "NRotElasticTriMeshPrms"
-        check_name(law, self.name)
+        who = "NRotElasticTriMeshPrms"
+        check_name(who, self.name)
         if not isinstance(self.meshName, str) or not self.meshName:
-            raise ValueError(f"{law}: meshName must be a non-empty string, "
+            raise ValueError(f"{who}: meshName must be a non-empty string, "
                              f"got {self.meshName!r}")
-        object.__setattr__(self, "normalK", check_positive(law, "normalK", self.normalK))
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
