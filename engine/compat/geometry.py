@@ -4,11 +4,12 @@ GougeConfig, connection finders and ESyS's small geometric value types.
 
 The algorithms are in :mod:`engine.geometry` (``fit_packer``: ESyS's seed lattice + fitted
 insertion; ``gouge``: the GougeConfig layout; ``connections``; ``blocks``). Every packer
-without an explicit ``seed`` takes its seed from the default generator of
-:mod:`engine.compat.util` (``seedDefaultRng``), so a script packs the same way every run and
-``seedDefaultRng(n)`` changes what follows. Collections are iterable and hold SimpleSpheres, so
-``sim.createParticles(...)`` takes any of them; connection lists iterate as ``(id1, id2, tag)``
-and have ``connection_arrays()``, so ``sim.createConnections(...)`` takes them.
+without an explicit ``seed`` draws from the default generator of :mod:`engine.compat.util`
+(``seedDefaultRng``; ESyS's mt19937, drawn in ESyS's order), so a script packs the same way
+every run and ``seedDefaultRng(n)`` gives what ESyS gives after it. Collections are iterable
+and hold SimpleSpheres, so ``sim.createParticles(...)`` takes any of them; connection lists
+iterate as ``(id1, id2, tag)`` and have ``connection_arrays()``, so ``sim.createConnections(...)``
+takes them.
 """
 from __future__ import annotations
 
@@ -75,12 +76,15 @@ def _count(name, who, v):
     return int(v)
 
 
-def _seed_arg(seed, who):
+def _stream(seed, who):
+    """The random stream a packer draws from: the default generator (shared, advanced in
+    place) or, for dembatch's explicit ``seed``, a generator of its own seeded with it."""
+    from engine.geometry.fit_packer import rng_state
     if seed is None:
-        return _util.next_packer_seed()
+        return _util.default_stream()
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"{who}: seed must be an integer >= 0 or None, got {seed!r}")
-    return int(seed)
+    return rng_state(int(seed) & 0xFFFFFFFF)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -746,7 +750,7 @@ class RandomBoxPacker(RandomBoxPackerBase):
         self.seed = seed
 
     def generate(self):
-        from engine.geometry.fit_packer import PackingSpace, grid_points, rng_state
+        from engine.geometry.fit_packer import PackingSpace, grid_points
         lo, hi = self._lo, self._hi
         two_d = bool(hi[2] == lo[2])
         big = max(self.maxRadius, self.cubicPackRadius)
@@ -756,7 +760,7 @@ class RandomBoxPacker(RandomBoxPackerBase):
         reg = sp.region(lo, hi, self.minRadius, self.maxRadius, self.tolerance,
                         self.maxInsertFails, planes=_box_planes(lo, hi, self._circ, two_d),
                         two_d=two_d)
-        state = rng_state(_seed_arg(self.seed, "RandomBoxPacker"))
+        state = _stream(self.seed, "RandomBoxPacker")
         sp.seed(reg, grid_points(lo, hi, self.cubicPackRadius), state)
         sp.fill(reg, state)
         self._spheres = SimpleSphereCollection._of_arrays(sp.positions(), sp.radii())
@@ -828,8 +832,7 @@ class RandomSpherePacker(RandomSpherePackerBase):
         return sp.positions(), sp.radii()
 
     def generate(self):
-        from engine.geometry.fit_packer import rng_state
-        pos, rad = self._pack(rng_state(_seed_arg(self._seed, "RandomSpherePacker")))
+        pos, rad = self._pack(_stream(self._seed, "RandomSpherePacker"))
         self._spheres = SimpleSphereCollection._of_arrays(pos, rad)
 
 
@@ -1033,7 +1036,7 @@ class GrainRandomBoxPacker(GrainRandomBoxPackerBase):
         self._grains = GrainCollection()
 
     def generate(self):
-        from engine.geometry.fit_packer import PackingSpace, grid_points, rng_state
+        from engine.geometry.fit_packer import PackingSpace, grid_points
         gen, lo, hi = self._gen, self._lo, self._hi
         two_d = bool(hi[2] == lo[2])
         gmin, gmax = gen.getMinGrainRadius(), gen.getMaxGrainRadius()
@@ -1042,7 +1045,7 @@ class GrainRandomBoxPacker(GrainRandomBoxPackerBase):
                           border_width=4.0 * max(gmin, self._cpr))
         reg = sp.region(lo, hi, gmin, gmax, self._tol, self._fails,
                         planes=_box_planes(lo, hi, self._circ, two_d), two_d=two_d)
-        state = rng_state(_seed_arg(self._seed, "GrainRandomBoxPacker"))
+        state = _stream(self._seed, "GrainRandomBoxPacker")
         spans, tags = _pack_grains(sp, reg, grid_points(lo, hi, self._cpr), state, gen,
                                    "GrainRandomBoxPacker")
         pos, rad = sp.positions(), sp.radii()
@@ -1159,7 +1162,7 @@ class GougeConfig:
         self._conn = (np.zeros(0, np.int64),) * 3
 
     def generate(self):
-        from engine.geometry.fit_packer import PackingSpace, grid_points, rng_state
+        from engine.geometry.fit_packer import PackingSpace, grid_points
         from engine.geometry.gouge import gouge_layout
         p = self._prms
         fb, gp = p.rndBlockPrms, p.rndGougePrms
@@ -1178,7 +1181,7 @@ class GougeConfig:
         sp = PackingSpace(space_lo, space_hi, big, periodic_x=per,
                           table_spacing=4.0 * lay["min_radius"],
                           border_width=2.1 * lay["max_radius"], capacity=1024)
-        state = rng_state(_seed_arg(getattr(p, "seed", None), "GougeConfig"))
+        state = _stream(getattr(p, "seed", None), "GougeConfig")
         tol, fails = p.overlapTol, p.maxInsertFails
         region = []
         for rlo, rhi in lay["regular"]:

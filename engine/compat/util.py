@@ -14,15 +14,16 @@ from engine.compat import unsupported
 from engine.compat.vec import BoundingBox, BoundingSphere, Quaternion, Vec3
 
 # ----------------------------------------------------------------------------------------------
-# ESyS's default uniform RNG (Foundation/Rng: one process-wide generator; seedDefaultRng seeds
-# it and every packer draws from it). Here each packer's generate() takes one 63-bit seed from
-# this stream for its own generator: a script gives the same packings every run, and
-# seedDefaultRng(n) makes what follows depend on n alone. Unseeded, the stream hands out
-# 0, 1, 2, ... (so a script's first RandomBoxPacker packs as dembatch's seed=0 always has).
-# A new script run (a new esys.lsm.util module from engine.compat.script) starts afresh, as a
-# new ESyS process does.
+# ESyS's default uniform RNG (Foundation/Rng: one process-wide boost::mt19937; seedDefaultRng
+# seeds it and every packer draws from it). Here too: one mt19937 stream per script run
+# (engine.geometry.fit_packer.rng_state / uniform), seeded as ESyS seeds it, that every packer
+# without an explicit seed draws from and advances -- the packers draw what ESyS's draw, in
+# ESyS's order, so seedDefaultRng(n) gives ESyS's packings of seed n. Unseeded, the stream
+# starts from boost's default seed (5489), as ESyS's does. A new script run (a new
+# esys.lsm.util module from engine.compat.script) starts afresh, as a new ESyS process does.
 # ----------------------------------------------------------------------------------------------
-_RNG = {"seed": None, "count": 0, "run": None}
+_BOOST_DEFAULT_SEED = 5489
+_RNG = {"state": None, "run": None}
 
 
 def _current_run():
@@ -32,28 +33,26 @@ def _current_run():
 def _rng_state():
     run = _current_run()
     if _RNG["run"] is not run:
-        _RNG.update(seed=None, count=0, run=run)
+        _RNG.update(state=None, run=run)
     return _RNG
 
 
 def seedDefaultRng(seed=1234567891):
     """ESyS seedDefaultRng(seed=1234567891): seeds the generator the packers draw from."""
+    from engine.geometry.fit_packer import rng_state
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seedDefaultRng: seed must be an unsigned integer, got {seed!r}")
-    st = _rng_state()
-    st["seed"] = int(seed) & 0xFFFFFFFF       # ESyS takes an unsigned int
-    st["count"] = 0
+    _rng_state()["state"] = rng_state(int(seed) & 0xFFFFFFFF)   # ESyS takes an unsigned int
 
 
-def next_packer_seed() -> int:
-    """The next seed of the default stream (what a packer without an explicit seed uses)."""
+def default_stream() -> np.ndarray:
+    """The default generator's state (what a packer without an explicit seed draws from; the
+    packer advances it in place)."""
+    from engine.geometry.fit_packer import rng_state
     st = _rng_state()
-    k = st["count"]
-    st["count"] = k + 1
-    if st["seed"] is None:
-        return k
-    words = np.random.SeedSequence([st["seed"], k]).generate_state(2, np.uint32)
-    return (int(words[0]) << 31) ^ int(words[1])
+    if st["state"] is None:
+        st["state"] = rng_state(_BOOST_DEFAULT_SEED)
+    return st["state"]
 
 
 # ----------------------------------------------------------------------------------------------

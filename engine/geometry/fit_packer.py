@@ -41,8 +41,11 @@ Spheres sit in a cell grid (cell edge >= 2 x the largest radius that will ever b
 so the 27 cells around a point hold every sphere a candidate could overlap.  With a periodic x
 (period ``lx`` from ``x0``) distances use the minimum image and centres are wrapped into
 ``[x0, x0 + lx)``; the seed lattice and the random points still cover the container's box.
-Random numbers come from a splitmix64 stream (the same generator as
-:mod:`engine.geometry.random_packer`), seeded by the caller: same seed, same packing.
+Random numbers come from ESyS's own generator (:func:`rng_state`, :func:`uniform`: mt19937,
+one 32-bit word per uniform number) and are drawn in ESyS's order: a radius per lattice point,
+then per attempt z, y, x of the point and the radius. Seeded as ``seedDefaultRng(n)`` seeds
+ESyS, a packer therefore reproduces ESyS's packing of that seed sphere for sphere (checked for
+RandomBoxPacker; same seed, same packing in any case).
 """
 from __future__ import annotations
 
@@ -51,10 +54,10 @@ import math
 import numpy as np
 from numba import njit
 
-from engine.geometry.random_packer import _rand01, _solve_fit
+from engine.geometry.random_packer import _solve_fit
 
-__all__ = ["PackingSpace", "grid_points", "grid_sphere_bbox", "pack_grains", "rng_state", "BOX",
-           "SPHERE"]
+__all__ = ["PackingSpace", "grid_points", "grid_sphere_bbox", "pack_grains", "rng_state",
+           "uniform", "BOX", "SPHERE"]
 
 BOX = 0
 SPHERE = 1
@@ -64,6 +67,43 @@ SPHERE = 1
 #                  ri: [container, two_d, max_fails, nplanes]
 #                  planes: (6, 7) rows [n0, n1, n2, n . o, o0, o1, o2] (inward normals)
 _BIG = 1e300
+
+
+# ----------------------------------------------------------------------------------------------
+# random numbers: ESyS's default generator (Foundation/Rng: boost::mt19937 behind
+# boost::uniform_real<>(0, 1), one 32-bit word per number, u = word / 2**32), so that a seed
+# gives the numbers ESyS draws. The state is an int64 array: [word index, 624 state words].
+# ----------------------------------------------------------------------------------------------
+_MT_N = 624
+_MT_M = 397
+
+
+@njit(cache=True, error_model="numpy")
+def _mt_word(st):
+    if st[0] >= _MT_N:
+        for i in range(_MT_N):
+            y = (st[1 + i] & 0x80000000) | (st[1 + (i + 1) % _MT_N] & 0x7FFFFFFF)
+            w = st[1 + (i + _MT_M) % _MT_N] ^ (y >> 1)
+            if y & 1:
+                w ^= 0x9908B0DF
+            st[1 + i] = w
+        st[0] = 0
+    y = st[1 + st[0]]
+    st[0] += 1
+    y ^= y >> 11
+    y ^= (y << 7) & 0x9D2C5680
+    y ^= (y << 15) & 0xEFC60000
+    y ^= y >> 18
+    return y
+
+
+@njit(cache=True, error_model="numpy")
+def uniform(st):
+    """The next number in [0, 1) of the stream ``st`` (see :func:`rng_state`)."""
+    while True:
+        u = float(_mt_word(st)) * (1.0 / 4294967296.0)
+        if u < 1.0:
+            return u
 
 
 # ----------------------------------------------------------------------------------------------
@@ -374,10 +414,14 @@ def _attempts(pos, rad, nxt, head, gp, gi, rp, ri, planes, state, out, et):
     fails = 0
     while fails < maxf:
         fails += 1
-        x = rp[0] + (rp[3] - rp[0]) * _rand01(state)
-        y = rp[1] + (rp[4] - rp[1]) * _rand01(state)
-        z = rp[2] if two_d else rp[2] + (rp[5] - rp[2]) * _rand01(state)
-        r = rmin + (rmax - rmin) * _rand01(state)
+        # ESyS's point is Vec3(random x, random y, random z): its build (g++) draws the
+        # arguments last to first, z (even when the box is flat), then y, then x; then the radius
+        z = rp[2] + (rp[5] - rp[2]) * uniform(state)
+        y = rp[1] + (rp[4] - rp[1]) * uniform(state)
+        x = rp[0] + (rp[3] - rp[0]) * uniform(state)
+        if two_d:
+            z = rp[2]
+        r = rmin + (rmax - rmin) * uniform(state)
         # the 4 nearest of what ESyS's table returns: at the point, then within the trial
         # radius, then within the largest radius (box packers); within the largest radius
         # (sphere packer)
@@ -536,7 +580,7 @@ def _seed(points, start, fixed_r, pos, rad, nxt, head, n, gp, gi, rp, ri, state,
     while i < points.shape[0]:
         if not _room(n, rad, et):
             return n, i
-        r = fixed_r if fixed_r > 0.0 else rmin + (rmax - rmin) * _rand01(state)
+        r = fixed_r if fixed_r > 0.0 else rmin + (rmax - rmin) * uniform(state)
         if _accept(points[i, 0], points[i, 1], points[i, 2], r, rp, ri, pos, rad, nxt, head,
                    gp, gi, out):
             _put(n, out[0], out[1], out[2], out[3], pos, rad, nxt, head, gp, gi, et)
@@ -865,7 +909,7 @@ def pack_grains(space, reg, points, state, make_grain=None):
     rp, ri, _pl = reg
     rmin, rmax = float(rp[6]), float(rp[7])
     for pt in np.asarray(points, float).reshape(-1, 3):
-        r = rmin + (rmax - rmin) * _rand01(state)
+        r = rmin + (rmax - rmin) * uniform(state)
         c = space.test(reg, pt[0], pt[1], pt[2], r)
         if c is not None:
             add(c, r)
@@ -880,6 +924,14 @@ def pack_grains(space, reg, points, state, make_grain=None):
 
 
 def rng_state(seed: int) -> np.ndarray:
-    """The splitmix64 state for a seed (the same derivation as random_box_pack)."""
-    gen = np.random.Generator(np.random.PCG64(int(seed)))
-    return np.array([gen.integers(0, 2**63, dtype=np.uint64)], dtype=np.uint64)
+    """The state of ESyS's generator (boost::mt19937) after ``seed(seed)``: what
+    ``seedDefaultRng(seed)`` leaves (unseeded, ESyS's generator has boost's default seed 5489).
+    :func:`uniform` draws from it and advances it in place."""
+    st = np.zeros(1 + _MT_N, dtype=np.int64)
+    w = int(seed) & 0xFFFFFFFF
+    st[1] = w
+    for i in range(1, _MT_N):
+        w = (1812433253 * (w ^ (w >> 30)) + i) & 0xFFFFFFFF
+        st[1 + i] = w
+    st[0] = _MT_N
+    return st
