@@ -119,10 +119,16 @@ def run(key: str, seed: int) -> dict:
     return out
 
 
+def seeds(key: str) -> list:
+    """The seeds a recorded case was run with, in the order of its runs."""
+    case = RECORD["cases"][key]
+    return list(case["params"].get("seeds", RECORD["seeds"]))[:len(case["runs"])]
+
+
 def compare(key: str) -> dict:
     """Means over the recorded seeds: {stat: (esys, dembatch)}."""
     rec = RECORD["cases"][key]["runs"]
-    ours = [run(key, s) for s in RECORD["seeds"][:len(rec)]]
+    ours = [run(key, s) for s in seeds(key)]
     out = {}
     for stat in ("n", "porosity", "coordination", "grains", "connections"):
         if stat in rec[0]:

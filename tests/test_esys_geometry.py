@@ -40,6 +40,27 @@ def test_packing_statistics_match_esys(key):
         assert ours == pytest.approx(esys, rel=TOL[stat]), (key, stat, esys, ours)
 
 
+@pytest.mark.parametrize("key", ["random_box/3d_rot_compress",
+                                 "random_box/3d_rot_compress_fails1000"])
+def test_rot_compress_packing_matches_esys_per_seed(key):
+    """The ESyS tutorial's rot_compress.py block: the packers draw ESyS's random numbers in
+    ESyS's order, so each seed gives ESyS's packing (up to the last few rounding-sensitive
+    fits), not just the same statistics."""
+    rec = cases.RECORD["cases"][key]["runs"]
+    for seed, want in zip(cases.seeds(key), rec):
+        got = cases.run(key, seed)
+        assert got["n"] == pytest.approx(want["n"], rel=0.02), (seed, got["n"], want["n"])
+        assert got["porosity"] == pytest.approx(want["porosity"], rel=0.02), seed
+
+
+def test_default_generator_is_mt19937():
+    from engine.geometry.fit_packer import rng_state, uniform
+    st = rng_state(5489)                  # boost's / std's default seed
+    for _ in range(9999):
+        uniform(st)
+    assert uniform(st) * 2.0 ** 32 == 4123659995.0    # the C++ standard's check value
+
+
 @pytest.mark.parametrize("key", CUBIC_CASES)
 def test_cubic_box_packer_is_esys_lattice(key):
     rec = cases.RECORD["cases"][key]["runs"][0]

@@ -4,10 +4,11 @@ Run with Debian's python3 and esys-particle (the geometry classes need no MPI):
 
     /usr/bin/python3 tests/data/esys_geometry/measure_esys.py > tests/data/esys_geometry/esys_stats.json
 
-Each case is run with seedDefaultRng(1), (2), (3); per seed it records the number of spheres,
-the porosity (solid volume over the container: box, bounding sphere, or for GougeConfig the
-domain box) and the mean coordination number (pairs whose surface gap is <= 1e-6, periodic x
-by minimum image), plus grains and connections where there are some. CubicBoxPacker is
+Each case is run with seedDefaultRng(1), (2), (3) (or the seeds its params list); per seed
+it records the number of spheres, the porosity (solid volume over the container: box,
+bounding sphere, or for GougeConfig the domain box) and the mean coordination number (pairs
+whose surface gap is <= 1e-6, periodic x by minimum image), plus grains and connections where
+there are some. CubicBoxPacker is
 deterministic: its centres are recorded too. Pure Python (Debian's python3 has no numpy).
 """
 import json
@@ -23,6 +24,7 @@ from esys.lsm.util import BoundingBox, Vec3, seedDefaultRng
 
 GAP = 1e-6
 SEEDS = (1, 2, 3)
+SEEDS_MORE = (1, 2, 3, 4, 5, 6, 7, 8)     # cases whose params list these seeds
 
 
 class DimerGrainGen(RndGrainGen):
@@ -129,6 +131,13 @@ CASES = {
         dict(name="3d_8x6x4_r0.25-1.0", minRadius=0.25, maxRadius=1.0, cubicPackRadius=1.0,
              maxInsertFails=2000, lo=(-4, 0, -2), hi=(4, 6, 2), circ=[False] * 3,
              tolerance=0.0025),
+        # the ESyS tutorial's rot_compress.py (maxInsertFails=5000 there), and with 1000
+        dict(name="3d_rot_compress", minRadius=0.4, maxRadius=2.0, cubicPackRadius=2.2,
+             maxInsertFails=5000, lo=(-5, 0, -5), hi=(5, 20, 5), circ=[False] * 3,
+             tolerance=1.0e-5, seeds=SEEDS_MORE),
+        dict(name="3d_rot_compress_fails1000", minRadius=0.4, maxRadius=2.0,
+             cubicPackRadius=2.2, maxInsertFails=1000, lo=(-5, 0, -5), hi=(5, 20, 5),
+             circ=[False] * 3, tolerance=1.0e-5, seeds=SEEDS_MORE),
     ],
     "gouge": [
         dict(name="2d_periodic_10x12", lo=(0, 0, 0), hi=(10, 12, 0), padRadius=0.5,
@@ -210,7 +219,7 @@ def main():
     for kind, cases in CASES.items():
         for c in cases:
             rows = []
-            for seed in SEEDS:
+            for seed in c.get("seeds", SEEDS):
                 seedDefaultRng(seed)
                 P, vol, lx, extra = run(kind, c)
                 two_d = all(q[2] == P[0][2] for q in P) and (
