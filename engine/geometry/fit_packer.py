@@ -346,7 +346,12 @@ def _esys_fit4_fails(c, first):
     q, by (d2_q d3_q d4_q det(d2, d3, d4)) with d_k = centre_k - centre_1, so it finds nothing
     when another centre shares an x, y or z coordinate exactly with the first one, or the four
     are coplanar. Lattice seeds make that common, and it shapes ESyS's packings (fewer
-    four-contact fits); reproduced here. ``first`` is the row of c that ESyS puts first."""
+    four-contact fits); reproduced here. ``first`` is the row of c that ESyS puts first.
+    When such a coordinate difference is tiny but not 0, ESyS's formula loses that coordinate
+    and the radius to rounding (its fit is then a smaller sphere, e.g. r = 0.5 where the exact
+    tangent sphere has 0.51, shifted along that axis); here the fit stays exact, so a packing
+    can part from ESyS's there (about once per rot_compress-sized packing, late; the count
+    then differs by a few spheres)."""
     det = 0.0
     rows = np.empty((3, 3))
     q = 0
