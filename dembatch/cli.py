@@ -60,27 +60,70 @@ def esys_cmd(script: str | None, script_args: tuple[str, ...], example: str | No
         raise click.BadParameter(f"no such file: {script}", param_hint="SCRIPT")
     try:
         run_script(script, list(script_args))
-    except UnsupportedEsysCall as exc:
-        where = _script_line(exc, script)
-        _esys_error(f"error: {where + ': ' if where else ''}{exc}")
-        sys.exit(1)
-    except ValueError as exc:
-        where = _script_line(exc, script)
-        _esys_error(f"error: {where + ': ' if where else ''}{exc}")
-        sys.exit(1)
-    except TypeError as exc:
-        # a call into the ESyS API with missing or unknown arguments
-        if not re.search(r"(missing \d+ required|unexpected keyword argument|positional argument)",
-                         str(exc)):
-            raise
-        where = _script_line(exc, script)
-        _esys_error(f"error: {where + ': ' if where else ''}{exc}")
-        sys.exit(1)
     except SystemExit:
         raise
     except KeyboardInterrupt:
         _esys_error("interrupted")
         sys.exit(130)
+    except BaseException as exc:
+        if isinstance(exc, UnsupportedEsysCall) or _is_api_usage_error(exc):
+            where = _script_line(exc, script)
+            _esys_error(f"error: {where + ': ' if where else ''}{exc}")
+        else:
+            _print_script_error(exc, script)
+        sys.exit(1)
+
+
+#: an argument-binding TypeError: "LsmMpi.createWall() missing 1 required positional ..."
+_CALL_ERROR = re.compile(r"^([A-Za-z_][\w.]*)\(\) (missing \d+ required|got an unexpected keyword"
+                         r"|takes \d+|takes from|got multiple values)")
+
+
+def _is_api_usage_error(exc: BaseException) -> bool:
+    """A ValueError or TypeError raised by dembatch's engine or ESyS compat layer (the last
+    frames of its traceback are the engine's), or a call of one of their functions or classes
+    with arguments it does not take: the one-line 'error: script.py:LINE: ...' kind."""
+    if not isinstance(exc, (ValueError, TypeError)):
+        return False
+    import engine
+    engine_dir = os.path.dirname(os.path.abspath(engine.__file__)) + os.sep
+    frames = traceback.extract_tb(exc.__traceback__)
+    lib = (os.path.dirname(os.__file__), os.path.dirname(np_file()))
+    for frame in reversed(frames):
+        name = os.path.abspath(frame.filename)
+        if name.startswith(engine_dir):
+            return True
+        if not name.startswith(lib):         # the script's code (or its helpers) raised it
+            break
+    m = _CALL_ERROR.match(str(exc)) if isinstance(exc, TypeError) else None
+    if m is None:
+        return False
+    first = m.group(1).split(".")[0]
+    from engine.compat import geometry, lsm, util
+    for mod in (lsm, util, geometry):
+        obj = getattr(mod, first, None)
+        if obj is not None and str(getattr(obj, "__module__", "")).startswith("engine"):
+            return True
+    return False
+
+
+def np_file() -> str:
+    import numpy
+    return numpy.__file__
+
+
+def _print_script_error(exc: BaseException, script: str) -> None:
+    """The traceback Python would print running the script itself: from the script's first
+    frame on (none of the CLI's, click's or runpy's); a SyntaxError as Python shows it."""
+    from engine.parallel.comm import world_rank
+    if world_rank() != 0:
+        return
+    tb = exc.__traceback__
+    target = os.path.abspath(script)
+    while tb is not None and os.path.abspath(tb.tb_frame.f_code.co_filename) != target:
+        tb = tb.tb_next
+    sys.stderr.write("".join(traceback.format_exception(type(exc), exc, tb)))
+    sys.stderr.flush()
 
 
 def _esys_error(line: str) -> None:

@@ -7,8 +7,9 @@ Simulation that continues bit for bit as the original would have. What is saved 
 docs/checkpoint-format.md): particles (every field), the Verlet list and its schedule
 (positions at the last rebuild), every interaction group with its parameters, per-pair
 histories keyed by particle ids, bonds with their constants and last forces, exclusions,
-walls, meshes, native loaders (WallLoader, ServoWallLoader) with their counters, saver
-specifications and schedules, step, time and dt.
+walls, meshes (triangle and 2D line meshes), native loaders (WallLoader, ServoWallLoader) with
+their counters, saver specifications and schedules, step, time, dt and the initial particle
+extent (ESyS getInitMinMaxPt).
 Python runnables (user callbacks) are not saved: the caller adds them again after loading.
 """
 from __future__ import annotations
@@ -62,7 +63,8 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
                         "removed_mass": sim.removed_mass,
                         "meta": json.dumps(meta or {}), "rng": "none (the engine draws no "
                         "random numbers during a run)",
-                        "decomposition": getattr(sim, "decomposition_json", None) or ""})
+                        "decomposition": getattr(sim, "decomposition_json", None) or "",
+                        "init_min_pt": sim.init_min_pt, "init_max_pt": sim.init_max_pt})
         d = f.create_group("domain")
         d.attrs.update({"lo": sim.domain.lo, "hi": sim.domain.hi,
                         "periodic_x": sim.domain.periodic_x, "two_d": sim.domain.two_d})
@@ -84,6 +86,13 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
         mg = f.create_group("meshes")
         for k, (name, m) in enumerate(sim.meshes.items()):
             g = mg.create_group(f"{k:03d}")
+            g.attrs["name"] = name
+            for a, v in vars(m).items():
+                if isinstance(v, np.ndarray):
+                    g.create_dataset(a, data=v)
+        m2 = f.create_group("meshes2d")
+        for k, (name, m) in enumerate(sim.meshes2d.items()):
+            g = m2.create_group(f"{k:03d}")
             g.attrs["name"] = name
             for a, v in vars(m).items():
                 if isinstance(v, np.ndarray):
@@ -222,6 +231,12 @@ def _load(f, path, scenario):
         for a in g:
             setattr(m, a, np.array(g[a][()]))
         add_mesh(sim, m)
+    from engine.mesh import Mesh2D
+    for k in sorted(f["meshes2d"]) if "meshes2d" in f else []:     # (absent before issue 13)
+        g = f["meshes2d"][k]
+        sim.meshes2d[str(g.attrs["name"])] = Mesh2D(
+            str(g.attrs["name"]), *(g[a][()] for a in ("nodes", "edges", "node_ids", "node_tags",
+                                                       "edge_ids", "edge_tags")))
     conn = (f["connections/id1"][()], f["connections/id2"][()], f["connections/tag"][()])
     classes = prms_classes()
     sim.connections = tuple(np.zeros(0, np.int64) for _ in range(3))  # bond groups: see below
@@ -274,6 +289,9 @@ def _load(f, path, scenario):
     sim._started = bool(f.attrs["started"])
     sim._needs_rebuild = bool(f.attrs["needs_rebuild"])
     sim.checkpoint_meta = json.loads(f.attrs.get("meta", "{}"))
+    if "init_min_pt" in f.attrs:
+        sim.init_min_pt = np.array(f.attrs["init_min_pt"], np.float64)
+        sim.init_max_pt = np.array(f.attrs["init_max_pt"], np.float64)
     # the MPI decomposition of the run that wrote it ("" for one process): a resume on the same
     # number of ranks reuses it, so it continues bit for bit
     sim.saved_decomposition_json = str(f.attrs.get("decomposition", "")) or None

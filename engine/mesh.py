@@ -158,11 +158,34 @@ class TriMesh:
 
     def move_by(self, d) -> None:
         """Translate the whole mesh by ``d`` (ESyS translateMeshBy); normals are unchanged."""
-        d = np.asarray(d, dtype=np.float64).reshape(-1)
-        if d.shape != (3,) or not np.all(np.isfinite(d)):
-            raise ValueError(f"mesh {self.name!r}: displacement must be 3 finite numbers, "
-                             f"got {d.tolist()}")
-        self.nodes += d
+        self.nodes += _displacement(self.name, d)
+
+    def node_index(self, node_id: int) -> int:
+        k = np.flatnonzero(self.node_ids == int(node_id))
+        if not k.size:
+            raise ValueError(f"mesh {self.name!r} has no node with id {node_id}")
+        return int(k[0])
+
+    def move_node(self, node_id: int, d) -> None:
+        """Move one node by ``d`` (ESyS moveSingleMeshNodeBy): the normals of its triangles
+        are recomputed from the new corners (ESyS Triangle::moveNode); a triangle that becomes
+        degenerate is a ValueError and nothing moves."""
+        k = self.node_index(node_id)
+        d = _displacement(self.name, d)
+        tris = np.flatnonzero((self.triangles == k).any(axis=1))
+        nodes = self.nodes.copy()
+        nodes[k] += d
+        normals = self.normals.copy()
+        for t in tris:
+            v0, v1, v2 = nodes[self.triangles[t]]
+            c = np.cross(v2 - v0, v1 - v0)
+            length = float(np.sqrt(c @ c))
+            if not length > 0.0:
+                raise ValueError(f"mesh {self.name!r}: moving node {node_id} by {d.tolist()} "
+                                 f"makes triangle id {int(self.tri_ids[t])} degenerate")
+            normals[t] = c / length
+        self.nodes[k] = nodes[k]
+        self.normals[:] = normals
 
     def has_moved_by(self, dist: float, since=None) -> bool:
         """ESyS TriMesh::hasMovedBy: some node moved by at least ``dist`` since the last
@@ -185,11 +208,135 @@ class TriMesh:
                 f"{self.edges.shape[0]} edges)")
 
 
+def _displacement(name: str, d) -> np.ndarray:
+    d = np.asarray(d, dtype=np.float64).reshape(-1)
+    if d.shape != (3,) or not np.all(np.isfinite(d)):
+        raise ValueError(f"mesh {name!r}: displacement must be 3 finite numbers, "
+                         f"got {d.tolist()}")
+    return d
+
+
+class Mesh2D:
+    """A 2D line mesh (ESyS readMesh2D(fileName, meshName, tag)): edges between nodes in the
+    x-y plane. As ESyS's Mesh2D::LoadMesh, only the nodes some edge uses are kept, in file
+    order. Stored, moved and visited (visitNodeRefs2d); no interaction law uses it yet.
+
+    Attributes (n nodes, m edges): name, nodes float64 (n,3) (z = 0), node_ids, node_tags
+    int64 (n,), edges int64 (m,2) node indices (rows of ``nodes``), edge_ids, edge_tags int64
+    (m,)."""
+
+    def __init__(self, name: str, nodes, edges, node_ids, node_tags, edge_ids, edge_tags):
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"mesh name must be a non-empty string, got {name!r}")
+        self.name = name
+        self.nodes = np.array(nodes, dtype=np.float64).reshape(-1, 3)
+        self.node_ids = np.array(node_ids, dtype=np.int64).reshape(-1)
+        self.node_tags = np.array(node_tags, dtype=np.int64).reshape(-1)
+        self.edges = np.array(edges, dtype=np.int64).reshape(-1, 2)
+        self.edge_ids = np.array(edge_ids, dtype=np.int64).reshape(-1)
+        self.edge_tags = np.array(edge_tags, dtype=np.int64).reshape(-1)
+
+    @property
+    def n_nodes(self) -> int:
+        return self.nodes.shape[0]
+
+    def move_by(self, d) -> None:
+        """ESyS translateMeshBy."""
+        self.nodes += _displacement(self.name, d)
+
+    def node_index(self, node_id: int) -> int:
+        k = np.flatnonzero(self.node_ids == int(node_id))
+        if not k.size:
+            raise ValueError(f"mesh {self.name!r} has no node with id {node_id}")
+        return int(k[0])
+
+    def move_node(self, node_id: int, d) -> None:
+        """ESyS moveSingleMeshNodeBy."""
+        self.nodes[self.node_index(node_id)] += _displacement(self.name, d)
+
+    def __repr__(self) -> str:
+        return f"Mesh2D({self.name!r}, {self.n_nodes} nodes, {self.edges.shape[0]} edges)"
+
+
+def read_mesh2d(path, name: str, tag: int) -> Mesh2D:
+    """Read an ESyS 2D mesh file: ``2D-Nodes N`` then N lines ``id dummy tag x y``, then
+    ``Line2 M`` then M lines ``id tag n0 n1`` (node ids). As ESyS (Parallel/Mesh2DReader.cpp)
+    anything before ``2D-Nodes`` is skipped and only the edges whose tag equals ``tag`` are
+    kept; every problem is a one-line ``ValueError`` ``<file>: line <n>: <what>``."""
+    spath = str(path)
+    try:
+        text = Path(path).read_text()
+    except OSError as e:
+        raise ValueError(f"{spath}: cannot open mesh file ({e.strerror})") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{spath}: not a text file (invalid UTF-8)") from None
+    lines = _Lines(spath, text)
+    while True:
+        line, toks = lines.next("'2D-Nodes <count>'")
+        if toks[0] == "2D-Nodes":
+            lines.pos -= 1
+            break
+    n_nodes = _count(lines, "2D-Nodes")
+    nodes = np.zeros((n_nodes, 3))
+    node_ids = np.zeros(n_nodes, np.int64)
+    node_tags = np.zeros(n_nodes, np.int64)
+    index_of: dict[int, int] = {}
+    for k in range(n_nodes):
+        line, toks = lines.next(f"node {k + 1} of {n_nodes} ('id dummy tag x y')")
+        if len(toks) != 5:
+            raise lines.error(line, f"a 2D node line needs 5 fields 'id dummy tag x y', "
+                                    f"got {len(toks)}")
+        nid = _int(lines, line, toks[0], "node id")
+        _int(lines, line, toks[1], "node dummy field")
+        node_tags[k] = _int(lines, line, toks[2], "node tag")
+        nodes[k, 0] = _float(lines, line, toks[3], "x")
+        nodes[k, 1] = _float(lines, line, toks[4], "y")
+        if nid in index_of:
+            raise lines.error(line, f"duplicate node id {nid}")
+        index_of[nid] = k
+        node_ids[k] = nid
+    while True:
+        line, toks = lines.next("'Line2 <count>'")
+        if toks[0] == "Line2":
+            lines.pos -= 1
+            break
+    n_edges = _count(lines, "Line2")
+    rows = []
+    for k in range(n_edges):
+        line, toks = lines.next(f"edge {k + 1} of {n_edges} ('id tag n0 n1')")
+        if len(toks) != 4:
+            raise lines.error(line, f"an edge line needs 4 fields 'id tag n0 n1', got {len(toks)}")
+        eid = _int(lines, line, toks[0], "edge id")
+        etag = _int(lines, line, toks[1], "edge tag")
+        ends = []
+        for a in range(2):
+            nid = _int(lines, line, toks[2 + a], f"node {a}")
+            if nid not in index_of:
+                raise lines.error(line, f"edge {eid} refers to node id {nid}, which is not "
+                                        f"among the {n_nodes} nodes")
+            ends.append(index_of[nid])
+        if ends[0] == ends[1]:
+            raise lines.error(line, f"edge {eid} joins node {toks[2]} to itself")
+        if etag == int(tag):
+            rows.append((eid, etag, ends[0], ends[1]))
+    used = sorted({e for r in rows for e in r[2:]})
+    new_index = {old: k for k, old in enumerate(used)}
+    return Mesh2D(name, nodes[used], [(new_index[r[2]], new_index[r[3]]) for r in rows],
+                  node_ids[used], node_tags[used], [r[0] for r in rows], [r[1] for r in rows])
+
+
+def add_mesh2d(sim, mesh: Mesh2D) -> Mesh2D:
+    if mesh.name in sim.meshes or mesh.name in sim.meshes2d:
+        raise ValueError(f"a mesh named {mesh.name!r} already exists")
+    sim.meshes2d[mesh.name] = mesh
+    return mesh
+
+
 def add_mesh(sim, mesh: TriMesh) -> TriMesh:
     """Register ``mesh`` with the simulation under its name (ESyS readMesh's meshName)."""
     if not isinstance(mesh, TriMesh):
         raise ValueError(f"add_mesh needs a TriMesh, got {type(mesh).__name__}")
-    if mesh.name in sim.meshes:
+    if mesh.name in sim.meshes or mesh.name in getattr(sim, "meshes2d", {}):
         raise ValueError(f"a mesh named {mesh.name!r} already exists")
     sim.meshes[mesh.name] = mesh
     return mesh
@@ -243,8 +390,10 @@ def _count(lines: _Lines, keyword: str) -> int:
     return n
 
 
-def read_msh(path, name: str | None = None) -> TriMesh:
-    """Read an ESyS ``.msh`` triangle mesh; ``name`` defaults to the file's stem."""
+def read_msh(path, name: str | None = None, tag: int | None = None) -> TriMesh:
+    """Read an ESyS ``.msh`` triangle mesh; ``name`` defaults to the file's stem. With
+    ``tag`` (ESyS readMesh(fileName, meshName, tag)) only the triangles of that tag are kept
+    (every node is, as in ESyS)."""
     p = Path(path)
     spath = str(path)
     try:
@@ -316,5 +465,8 @@ def read_msh(path, name: str | None = None) -> TriMesh:
         line, toks = lines.items[lines.pos]
         raise lines.error(line, f"unexpected content after the {n_tris} triangles: "
                                 f"{' '.join(toks)!r}")
+    if tag is not None:
+        keep = tri_tags == int(tag)
+        tris, tri_ids, tri_tags = tris[keep], tri_ids[keep], tri_tags[keep]
     return TriMesh(p.stem if name is None else name, nodes, tris, node_ids=node_ids,
                    node_tags=node_tags, tri_ids=tri_ids, tri_tags=tri_tags)

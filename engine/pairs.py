@@ -19,6 +19,12 @@ ctx)``): the pairs of the Verlet list, minus those excluded, with one history ro
 (the law's registered history columns), carried across rebuilds by the pair's particle ids.
 With exclusions (ESyS createExclusion) the group skips the pairs that are bonded in the
 excluding groups; a pair whose bond breaks is admitted at once if it is in the Verlet list.
+
+A tagged group (ESyS createInteractionGroupTagged(prms, tag1, mask1, tag2, mask2)) keeps only the
+pairs whose particle tags fit, as ESyS's ParallelInteractionStorage_NE_T / _ED_T decide: the
+group's two (tag, mask) are put in the order of the tags (tag1 <= tag2), each pair's two particle
+tags likewise (t1 <= t2), and the pair fits when (t1 & mask1) == (tag1 & mask1) and
+(t2 & mask2) == (tag2 & mask2). Tags are read at each rebuild (ESyS: at each update).
 """
 from __future__ import annotations
 
@@ -47,13 +53,36 @@ class PairGroup:
         self.pj = np.zeros(0, np.int64)
         self.keys = np.zeros(0, np.int64)
         self.history = np.zeros((sim.neighbours.n_pairs, law_of(prms).history_width))
+        # the tag filter (plain scalars, so checkpoints keep them); see the module docstring
+        self.tagged = False
+        self.tag1 = self.mask1 = self.tag2 = self.mask2 = 0
+
+    def set_tag_filter(self, tag1: int, mask1: int, tag2: int, mask2: int) -> None:
+        """Keep only the pairs whose tags fit (module docstring); the group's tags are stored
+        in ESyS's order (the smaller tag first, each with its mask)."""
+        if tag1 > tag2:
+            tag1, mask1, tag2, mask2 = tag2, mask2, tag1, mask1
+        self.tagged = True
+        self.tag1, self.mask1, self.tag2, self.mask2 = (int(tag1), int(mask1), int(tag2),
+                                                        int(mask2))
+
+    def tags_fit(self, tags: np.ndarray, pi: np.ndarray, pj: np.ndarray) -> np.ndarray:
+        """Mask of the pairs (slots pi, pj) whose particle tags fit the group's filter."""
+        ti, tj = tags[pi], tags[pj]
+        t1, t2 = np.minimum(ti, tj), np.maximum(ti, tj)
+        return (((t1 & self.mask1) == (self.tag1 & self.mask1))
+                & ((t2 & self.mask2) == (self.tag2 & self.mask2)))
 
     def _select(self, sim):
         nb = sim.neighbours
-        if not self.excluders:
+        if not self.excluders and not self.tagged:
             return nb.pair_i, nb.pair_j, nb.keys
-        excluded = np.concatenate([g.pair_keys() for g in self.excluders])
-        keep = ~np.isin(nb.keys, excluded)
+        keep = np.ones(nb.keys.shape[0], np.bool_)
+        if self.excluders:
+            excluded = np.concatenate([g.pair_keys() for g in self.excluders])
+            keep &= ~np.isin(nb.keys, excluded)
+        if self.tagged:
+            keep &= self.tags_fit(sim.particles.tag, nb.pair_i, nb.pair_j)
         return nb.pair_i[keep], nb.pair_j[keep], nb.keys[keep]
 
     def pair_keys(self) -> np.ndarray:
@@ -74,6 +103,8 @@ class PairGroup:
         is what a resume rebuilds)."""
         nb = sim.neighbours
         sel = np.isin(nb.keys, keys) & ~np.isin(nb.keys, self.keys)
+        if self.tagged:
+            sel &= self.tags_fit(sim.particles.tag, nb.pair_i, nb.pair_j)
         if not sel.any():
             return
         self.pi = np.concatenate([self.pi, nb.pair_i[sel]])

@@ -60,8 +60,9 @@ class Particles:
                 + ("quat",))
 
     def append(self, ids, pos, rad, mass, tag=None, vel=None, angvel=None, quat=None,
-               inertia=None) -> None:
-        """Append particles; ``mass`` and ``inertia`` as given (inertia default 0.4 m r^2)."""
+               inertia=None, pos0=None) -> None:
+        """Append particles; ``mass`` and ``inertia`` as given (inertia default 0.4 m r^2);
+        ``pos0`` (the initial positions) defaults to ``pos``."""
         ids = np.atleast_1d(np.asarray(ids, dtype=np.int64))
         m = ids.shape[0]
         pos = np.asarray(pos, dtype=np.float64).reshape(m, 3)
@@ -92,7 +93,8 @@ class Particles:
             "id": ids, "tag": tag, "rad": rad, "mass": mass, "inv_mass": 1.0 / mass,
             "inertia": inertia, "inv_inertia": np.where(inertia > 0, 1.0 / np.where(
                 inertia > 0, inertia, 1.0), 0.0),
-            "pos": pos, "vel": vel, "force": np.zeros((m, 3)), "pos0": pos.copy(),
+            "pos": pos, "vel": vel, "force": np.zeros((m, 3)),
+            "pos0": pos.copy() if pos0 is None else np.asarray(pos0, np.float64).reshape(m, 3),
             "pos_rebuild": pos.copy(), "circ_shift": np.zeros((m, 3)), "angvel": angvel,
             "torque": np.zeros((m, 3)), "quat": quat,
             "dynamic": np.ones(m, np.bool_), "rotates": np.ones(m, np.bool_),

@@ -70,6 +70,8 @@ class Simulation:
         self.wall_groups: list = []
         self.bond_groups: list = []
         self.meshes: dict[str, object] = {}
+        #: 2D line meshes (ESyS readMesh2D); stored and moved, no law acts on them yet
+        self.meshes2d: dict[str, object] = {}
         # bonds made by ESyS createConnections / readGeometry: (id1, id2, tag) arrays
         self.connections = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))
         self.body_groups: list = []
@@ -84,6 +86,13 @@ class Simulation:
         self._started = False
         self._ctx = None
         self._inner_bounds = None
+        # ESyS getInitMinMaxPt: the extent (r included) of every particle ever added, along
+        # the non-periodic axes (z too unless 2D); NaN until a particle is added
+        self.init_min_pt = np.full(3, np.nan)
+        self.init_max_pt = np.full(3, np.nan)
+        #: optional per-step phase timer (ESyS setTimingFileName): ``begin()``, ``mark(phase)``
+        #: after each phase of ``step_once``, ``end(sim)``; None (the default) times nothing
+        self.timer = None
 
     # ---------------------------------------------------------------- ranks
     @property
@@ -139,8 +148,10 @@ class Simulation:
         self.dt = float(dt)
 
     def add_particles(self, pos, rad, mass=None, ids=None, tags=None, vel=None, angvel=None,
-                      inertia=None) -> None:
-        """Add particles. mass defaults to r^3 (ESyS's SimpleSphere); inertia to 0.4 m r^2."""
+                      inertia=None, quat=None, pos0=None) -> None:
+        """Add particles. mass defaults to r^3 (ESyS's SimpleSphere); inertia to 0.4 m r^2;
+        quat to the identity; pos0 (initial positions) to pos. Added once the run has started,
+        they take part after the next neighbour rebuild (``refresh()`` makes it now)."""
         pos = np.atleast_2d(np.asarray(pos, dtype=np.float64))
         m = pos.shape[0]
         if pos.shape[1] != 3 or not np.all(np.isfinite(pos)):
@@ -160,13 +171,50 @@ class Simulation:
         if mass is None:
             mass = rad ** 3
         self.particles.append(ids, pos, rad, mass, tag=tags, vel=vel, angvel=angvel,
-                              inertia=inertia)
+                              inertia=inertia, quat=quat, pos0=pos0)
+        self._grow_init_extent(pos, rad)
         ids_now = self.particles.id
         if ids_now.shape[0] > 1 and np.any(ids_now[1:] < ids_now[:-1]):
             # slots are kept in id order: summation orders, and so results, then depend only on
             # the particles, not on the order they were created in (checkpoints rely on it)
             self.particles.keep(np.argsort(ids_now, kind="stable"))
         self._needs_rebuild = True
+
+    def extent_axes(self) -> list[int]:
+        """The axes along which ESyS measures particle extents (getInitMinMaxPt /
+        getCurMinMaxPt): not the periodic x, not z in 2D."""
+        return [k for k in range(3) if not ((k == 0 and self.domain.periodic_x)
+                                            or (k == 2 and self.domain.two_d))]
+
+    def _grow_init_extent(self, pos, rad) -> None:
+        if pos.shape[0] == 0:
+            return
+        for k in self.extent_axes():
+            lo = float((pos[:, k] - rad).min())
+            hi = float((pos[:, k] + rad).max())
+            if not lo >= self.init_min_pt[k]:     # NaN (nothing yet) or smaller
+                self.init_min_pt[k] = lo
+            if not hi <= self.init_max_pt[k]:
+                self.init_max_pt[k] = hi
+
+    def refresh(self) -> None:
+        """Once the run has started, make a due neighbour rebuild now (ESyS does one at once
+        when particles are added during a run; collective on MPI ranks)."""
+        if self._started and self._needs_rebuild:
+            self._rebuild()
+
+    def remove_group(self, name: str):
+        """Remove the interaction group ``name`` (ESyS removeInteractionGroup); pair groups
+        that it excluded from stop excluding it. Returns the removed group."""
+        g = self.group(name)
+        self.groups_of(getattr(g, "category", law_of(prms_of(g)).category)).remove(g)
+        for other in self.all_groups():
+            ex = getattr(other, "excluders", None)
+            if ex and any(e is g for e in ex):
+                other.excluders = [e for e in ex if e is not g]
+                if self._started and isinstance(other, PairGroup):
+                    other.on_rebuild(self, None)
+        return g
 
     def add_wall(self, name: str, origin, normal):
         from engine.walls import Wall
@@ -344,8 +392,8 @@ class Simulation:
         zero_rows(p.force)
         if self.rotational:
             zero_rows(p.torque)
-        for g in self.wall_groups:
-            g.wall.force[:] = 0.0
+        for w in self.walls.values():     # every wall, also one whose group was removed
+            w.force[:] = 0.0
         for g in self.wall_groups:
             g.apply(self)
         self._walls_done()
@@ -383,24 +431,46 @@ class Simulation:
         return self._inner_bounds
 
     def inner_mask(self) -> np.ndarray:
-        """Particles inside the grid-aligned domain: those ESyS reports and snapshots."""
-        return self.domain.inner(self.particles.pos, self.neighbours.grid_spacing)
+        """Particles ESyS reports and snapshots: those its neighbour table holds in an inner
+        cell, i.e. whose position at the last neighbour rebuild (or at their creation since)
+        is inside the grid-aligned domain. (Measured: a particle that has just crossed the
+        domain's edge is still reported until the next rebuild removes it;
+        tests/data/esys_api/cases/group_mid_run.)"""
+        return self.domain.inner(self.particles.pos_rebuild, self.neighbours.grid_spacing)
 
     def step_once(self) -> None:
         if not self._started:
             self.start()
+        t = self.timer
+        if t is not None:
+            t.begin()
         self.step += 1
         for r in self.pre_step:
             r.run()
+        if t is not None:
+            t.mark("LoadingMechanism")
         if self._rebuild_due():
             self._rebuild()
+        if t is not None:
+            t.mark("NeighbourSearch")
         self._update_bonds()
+        if t is not None:
+            t.mark("UpdateInteractions")
         self.compute_forces()
+        if t is not None:
+            t.mark("ForceCalculation")
         self._integrate()
+        if t is not None:
+            t.mark("Integration")
         for s in self.savers:
             s.on_step(self)
+        if t is not None:
+            t.mark("SavingData")
         for r in self.post_step:
             r.run()
+        if t is not None:
+            t.mark("PostStepRunnables")
+            t.end(self)
 
     def _rebuild_due(self) -> bool:
         """A neighbour rebuild is due: forced, or a particle moved more than verletDist / 2."""

@@ -55,7 +55,8 @@ def test_unsupported_prms_is_one_line_error(tmp_path):
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
     assert r.stderr.strip() == ("error: s.py:4: esys.lsm.HertzianElasticPrms is not supported by "
-                                "dembatch")
+                                "dembatch: not yet implemented (next issue: interaction groups "
+                                "/ field savers)")
 
 
 def test_wrong_arguments_are_one_line_error(tmp_path):
@@ -73,7 +74,8 @@ def test_unsupported_method_is_one_line_error(tmp_path):
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
     assert r.stderr.strip().splitlines() == [
-        "error: s.py:4: LsmMpi.createSphereBody is not supported by dembatch"]
+        "error: s.py:4: LsmMpi.createSphereBody is not supported by dembatch: not yet "
+        "implemented (next issue: interaction groups / field savers)"]
 
 
 def test_unsupported_module_is_one_line_error(tmp_path):

@@ -3,8 +3,12 @@
 
 The ``esys`` package is provided as modules aliased into ``sys.modules`` for the duration of the
 run: ``esys.lsm`` (engine.compat.lsm), ``esys.lsm.util`` (engine.compat.util) and
-``esys.lsm.geometry`` (engine.compat.geometry). Any other ``esys.*`` import fails with an
-``UnsupportedEsysCall`` naming the module.
+``esys.lsm.geometry`` (engine.compat.geometry), with ESyS's own aliases of them
+(``esys.lsm.LsmPy``, ``esys.lsm.util.FoundationPy``, ``esys.lsm.geometry.GeometryPy``). As in
+ESyS, geometry also has util's names, and util the modules it imports (os, sys, subprocess,
+threading, esys). Each ESyS name of the table engine/compat/names.py that a module does not
+define is a stand-in there that raises ``UnsupportedEsysCall`` with the reason when used. Any
+other ``esys.*`` import fails with an ``UnsupportedEsysCall`` naming the module.
 """
 from __future__ import annotations
 
@@ -12,16 +16,27 @@ import importlib.abc
 import importlib.machinery
 import os
 import runpy
+import subprocess
 import sys
+import threading
 import types
 
-from engine.compat import unsupported
+from engine.compat import is_stub, stub, unsupported
+from engine.compat.names import in_section
 
 ALIASES = {
     "esys.lsm": "engine.compat.lsm",
     "esys.lsm.util": "engine.compat.util",
     "esys.lsm.geometry": "engine.compat.geometry",
 }
+#: ESyS's names of its compiled extension modules, each the same namespace as its package
+EXTENSION_ALIASES = {
+    "esys.lsm.LsmPy": "esys.lsm",
+    "esys.lsm.util.FoundationPy": "esys.lsm.util",
+    "esys.lsm.geometry.GeometryPy": "esys.lsm.geometry",
+}
+#: stdlib modules esys.lsm.util (and so esys.lsm.geometry) has as names
+_UTIL_MODULES = {"os": os, "sys": sys, "subprocess": subprocess, "threading": threading}
 
 
 class _UnsupportedEsysFinder(importlib.abc.MetaPathFinder):
@@ -37,22 +52,59 @@ class _UnsupportedEsysFinder(importlib.abc.MetaPathFinder):
         return None
 
 
-def install_esys_modules() -> dict:
-    """Alias the esys modules; returns what was in sys.modules before, for restore."""
-    saved = {k: sys.modules.get(k) for k in ["esys", *ALIASES]}
+def _alias_module(alias: str, real: str) -> types.ModuleType:
+    """A package-like copy of the real module (so "import esys.lsm.vis" reaches the finder),
+    without the real module's own stand-ins (its ``UNSUPPORTED_NAMES``: the table of
+    engine/compat/names.py is the one list)."""
+    module = __import__(real, fromlist=["*"])
+    mod = types.ModuleType(alias, module.__doc__)
+    own_stubs = set(getattr(module, "UNSUPPORTED_NAMES", ()))
+    mod.__dict__.update({k: v for k, v in module.__dict__.items()
+                         if k not in ("__name__", "__spec__", "__loader__", "__path__")
+                         and not (k in own_stubs and not is_stub(v))})
+    mod.__path__ = []
+    return mod
+
+
+def esys_modules() -> dict[str, types.ModuleType]:
+    """The modules a script sees as ``esys``, ``esys.lsm``, ... (new objects each call)."""
     esys = types.ModuleType("esys")
     esys.__path__ = []
-    sys.modules["esys"] = esys
+    mods = {"esys": esys}
     for alias, real in ALIASES.items():
-        # a package-like copy of the real module, so "import esys.lsm.vis" reaches the finder
-        mod = types.ModuleType(alias, __import__(real, fromlist=["*"]).__doc__)
-        mod.__dict__.update({k: v for k, v in sys.modules[real].__dict__.items()
-                             if k not in ("__name__", "__spec__", "__loader__", "__path__")})
-        mod.__path__ = []
-        sys.modules[alias] = mod
-    esys.lsm = sys.modules["esys.lsm"]
-    esys.lsm.util = sys.modules["esys.lsm.util"]
-    esys.lsm.geometry = sys.modules["esys.lsm.geometry"]
+        mods[alias] = _alias_module(alias, real)
+    lsm, util, geometry = (mods[a] for a in ALIASES)
+    esys.lsm = lsm
+    lsm.util = util
+    lsm.geometry = geometry
+    util.__dict__.update({k: v for k, v in _UTIL_MODULES.items() if k not in util.__dict__})
+    util.__dict__.setdefault("esys", esys)
+    for alias, target in EXTENSION_ALIASES.items():
+        mods[alias] = mods[target]
+        setattr(mods[target], alias.rsplit(".", 1)[1], mods[target])
+    # ESyS's geometry module re-exports esys.lsm.util
+    for k, v in list(util.__dict__.items()):
+        if not k.startswith("_") and k not in geometry.__dict__ and k != "annotations":
+            geometry.__dict__[k] = v
+    # the table's stand-ins for every listed name a module does not define
+    for section in ("esys.lsm", "esys.lsm.util", "esys.lsm.geometry"):
+        mod = mods[section]
+        for name in in_section(section):
+            if name not in mod.__dict__:
+                mod.__dict__[name] = stub(f"{section}.{name}")
+        if section == "esys.lsm.util":     # geometry has util's stand-ins too
+            for name in in_section(section):
+                geometry.__dict__.setdefault(name, mod.__dict__[name])
+    # "from esys.lsm import *" also gives ESyS's module names
+    lsm.__all__ = [*lsm.__dict__.get("__all__", ()), "LsmPy", "geometry", "util"]
+    return mods
+
+
+def install_esys_modules() -> dict:
+    """Alias the esys modules; returns what was in sys.modules before, for restore."""
+    mods = esys_modules()
+    saved = {k: sys.modules.get(k) for k in mods}
+    sys.modules.update(mods)
     finder = _UnsupportedEsysFinder()
     sys.meta_path.insert(0, finder)
     saved["__finder__"] = finder
@@ -77,6 +129,8 @@ def run_script(path: str, argv: list[str] | None = None) -> None:
     saved = install_esys_modules()
     old_path = list(sys.path)
     old_argv = list(sys.argv)
+    old_env = os.environ.get("DEMBATCH_ESYS_SCRIPT")
+    os.environ["DEMBATCH_ESYS_SCRIPT"] = path       # where notes point (engine/compat/lsm.py)
     sys.path.insert(0, os.path.dirname(path))
     sys.argv = [path, *(argv or [])]
     from engine.parallel.comm import world_rank
@@ -92,4 +146,8 @@ def run_script(path: str, argv: list[str] | None = None) -> None:
             sys.stdout = old_stdout
         sys.path[:] = old_path
         sys.argv = old_argv
+        if old_env is None:
+            os.environ.pop("DEMBATCH_ESYS_SCRIPT", None)
+        else:
+            os.environ["DEMBATCH_ESYS_SCRIPT"] = old_env
         restore_modules(saved)

@@ -5,6 +5,8 @@ With dist = (x - O) . n for a candidate particle of radius r:
     if dist < r:  F = k_eff (r - dist) n,  k_eff = pi r normalK in 3D, normalK in 2D
 The wall feels -F; ``wall.force`` accumulates F (the force on the particles, ESyS's sign).
 Candidates are the particles with |dist| < gridSpacing at the last neighbour rebuild (as ESyS).
+A tagged group (ESyS createInteractionGroupTagged(prms, tag, mask)) takes as candidates only the
+particles with (particle tag & mask) == (tag & mask) (ESyS CTaggedEWallInteractionGroup).
 """
 from __future__ import annotations
 
@@ -105,11 +107,21 @@ class ElasticWallGroup:
         self.name = prms.name
         self.wall = sim.wall(prms.wallName)
         self.candidates = np.zeros(0, np.int64)
+        # the tag filter (plain scalars, so checkpoints keep them); see the module docstring
+        self.tagged = False
+        self.tag = self.mask = 0
+
+    def set_tag_filter(self, tag: int, mask: int) -> None:
+        self.tagged = True
+        self.tag, self.mask = int(tag), int(mask)
 
     def on_rebuild(self, sim, old_keys) -> None:
-        self.candidates = wall_candidates(sim.particles.pos[:sim.n_owned], self.wall.origin,
-                                          self.wall.normal, sim.neighbours.grid_spacing,
-                                          np.zeros(0, np.bool_))
+        n = sim.n_owned
+        exclude = np.zeros(0, np.bool_)
+        if self.tagged:
+            exclude = (sim.particles.tag[:n] & self.mask) != (self.tag & self.mask)
+        self.candidates = wall_candidates(sim.particles.pos[:n], self.wall.origin,
+                                          self.wall.normal, sim.neighbours.grid_spacing, exclude)
 
     def apply(self, sim) -> None:
         p, ctx = sim.particles, sim.ctx

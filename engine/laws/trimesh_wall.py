@@ -12,10 +12,12 @@ interactions are dropped and made anew, of three independent kinds:
 (ppa NeighborTable::getParticlesNearTriangle / NearEdge / NearPoint). Triangle::sep is |signed
 distance| when x projects into the triangle, else the smallest perpendicular distance to an edge
 whose span x projects into, else the smallest corner distance (Geometry/Triangle.cpp).
-A triangle interaction keeps the triangle's normal turned towards the particle *when it is made*
-(Model/ETriangleInteraction.cpp: flipped if (x - v0) . n < 0). So the side a mesh is active on
-is, per particle, the side the particle was on at the last rebuild; the vertex order (tutorial
-Fig. 3.5) only fixes ``TriMesh.normals``.
+A triangle interaction stores the triangle's normal m when it is made. The 2.3.5 source turns
+m towards the particle (Model/ETriangleInteraction.cpp: flipped if (x - v0) . n < 0), but
+Debian's 2.3.5 binary does not (measured: a particle above a triangle whose vertex order makes
+its normal point down is pushed down through it, tests/data/esys_api/cases/mesh_api), so here m
+is the triangle's normal as its vertex order (tutorial Fig. 3.5) makes it: a mesh pushes along
+its normal, from both sides (``TURN_NORMAL`` is the source's behaviour).
 
 Forces, every step, in the order triangles, edges, corners (TriMesh_PIS_NE::calcForces), with
 k_eff = r normalK in 3D, normalK in 2D (measured on ESyS-Particle 2.3.5's Debian binary, whose
@@ -65,6 +67,9 @@ from engine.laws.registry import law
 # Measured on ESyS-Particle 2.3.5 (Debian): mesh contacts have k_eff = r normalK in 3D, without
 # the pi of the planar wall (the source reads pi r normalK). See docs/conventions.md.
 MESH_PI = 1.0
+#: the 2.3.5 source turns a triangle interaction's normal towards the particle; Debian's binary
+#: does not (module docstring), and we follow the binary
+TURN_NORMAL = False
 
 
 # ---------------------------------------------------------------- geometry kernels
@@ -173,8 +178,8 @@ def _near_box(pos, p, lo, hi, reach):
 
 @njit(cache=True, error_model="numpy")
 def triangle_candidates(pos, rad, nodes, tris, normals, alpha):
-    """(particle slots, triangles, stored normals) with Triangle::sep < r + alpha; the normal
-    is turned to face the particle."""
+    """(particle slots, triangles, stored normals) with Triangle::sep < r + alpha; the stored
+    normal is the triangle's (turned to face the particle only with TURN_NORMAL)."""
     n = pos.shape[0]
     rmax = rad.max() if n else 0.0
     cap = 16
@@ -202,10 +207,12 @@ def triangle_candidates(pos, rad, nodes, tris, normals, alpha):
                     ct2[:m] = ct[:m]
                     cn2[:m] = cn[:m]
                     cp, ct, cn = cp2, ct2, cn2
-                v = tris[t, 0]
-                side = ((x - nodes[v, 0]) * normals[t, 0] + (y - nodes[v, 1]) * normals[t, 1]
-                        + (z - nodes[v, 2]) * normals[t, 2])
-                s = -1.0 if side < 0.0 else 1.0
+                s = 1.0
+                if TURN_NORMAL:
+                    v = tris[t, 0]
+                    side = ((x - nodes[v, 0]) * normals[t, 0] + (y - nodes[v, 1]) * normals[t, 1]
+                            + (z - nodes[v, 2]) * normals[t, 2])
+                    s = -1.0 if side < 0.0 else 1.0
                 cp[m] = p
                 ct[m] = t
                 for a in range(3):

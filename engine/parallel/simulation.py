@@ -139,10 +139,75 @@ class ParallelSimulation(Simulation):
         self._buffers: dict = {}
         self._broken_first = {g.name: 0 for g in self.bond_groups}
         self._broken_offset = {g.name: g.n_broken for g in self.bond_groups}
+        # particles added during the run (add_particles) drop the ghosts until the next rebuild
+        self._ghosts_dropped = False
+        self._added_longest_bond = 0.0
 
-    def add_particles(self, *args, **kwargs) -> None:
-        raise ValueError("particles cannot be added once the simulation is split over MPI "
-                         "ranks: add them before make_parallel")
+    def add_particles(self, pos, rad, mass=None, ids=None, tags=None, vel=None, angvel=None,
+                      inertia=None, quat=None, pos0=None) -> None:
+        """Add particles to a split simulation (ESyS createParticle(s) during a run). Collective:
+        every rank is given the same particles (every rank runs the same script) and checks
+        them the same way; each keeps those its box holds as owned particles. The ghosts are
+        dropped at once and made anew at the next rebuild, which ``refresh()`` (or the next
+        step) does; until then the groups' particle lists are stale, so nothing else may run
+        in between."""
+        pos = np.atleast_2d(np.asarray(pos, dtype=np.float64))
+        m = pos.shape[0]
+        if pos.shape[1] != 3 or not np.all(np.isfinite(pos)):
+            raise ValueError("particle positions must be finite (x, y, z) triples")
+        p = self.particles
+        rad = np.broadcast_to(np.asarray(rad, dtype=np.float64), (m,)).copy()
+        mass = rad ** 3 if mass is None else np.broadcast_to(
+            np.asarray(mass, dtype=np.float64), (m,)).copy()
+        for what, v in (("radius", rad), ("mass", mass)):
+            if np.any(~(v > 0)):
+                raise ValueError(f"{what} must be > 0, got {v[~(v > 0)][0]!r}")
+        if ids is None:
+            start = int(allmax(self.comm, float(p.id[:self._n_owned].max())
+                               if self._n_owned else -1.0)) + 1
+            ids = np.arange(start, start + m)
+        ids = np.asarray(ids, dtype=np.int64).reshape(m)
+        if np.any((ids < 0) | (ids >= ID_LIMIT)):
+            raise ValueError(f"particle id must be in [0, {ID_LIMIT}), got {int(ids.min())}")
+        inside = self.domain.contains(pos)
+        if not inside.all():
+            k = int(np.argmin(inside))
+            raise ValueError(f"particle {int(ids[k])} at {pos[k].tolist()} is outside the spatial "
+                             f"domain {self.domain.lo} .. {self.domain.hi}")
+        uniq, counts = np.unique(ids, return_counts=True)
+        with self.comm_timer:
+            taken = np.concatenate(self.comm.allgather(
+                np.intersect1d(ids, p.id[:self._n_owned])))
+        dup = np.concatenate([taken, uniq[counts > 1]])
+        if dup.shape[0]:
+            raise ValueError(f"particle id {int(dup.min())} is used twice")
+
+        def rows(v, width, default):
+            if v is None:
+                return None if default is None else np.tile(default, (m, 1))
+            return np.asarray(v, np.float64).reshape(m, width)
+
+        if not self._ghosts_dropped:
+            self._added_longest_bond = _longest_bond(self)     # slots still valid
+            p.keep(np.arange(self._n_owned))
+            self._ghosts_dropped = True
+        mine = self.decomposition.owner(pos) == self.rank
+        tag = np.zeros(m, np.int64) if tags is None else np.broadcast_to(
+            np.asarray(tags, np.int64), (m,))
+        inert = None if inertia is None else np.broadcast_to(
+            np.asarray(inertia, np.float64), (m,))[mine]
+        vel, angvel, quat, pos0 = (rows(vel, 3, None), rows(angvel, 3, None),
+                                   rows(quat, 4, None), rows(pos0, 3, None))
+        p.append(ids[mine], pos[mine], rad[mine], mass[mine], tag=tag[mine],
+                 vel=None if vel is None else vel[mine],
+                 angvel=None if angvel is None else angvel[mine],
+                 quat=None if quat is None else quat[mine], inertia=inert,
+                 pos0=None if pos0 is None else pos0[mine])
+        if p.n > 1 and np.any(p.id[1:] < p.id[:-1]):
+            p.keep(np.argsort(p.id, kind="stable"))
+        self._n_owned = p.n
+        self._grow_init_extent(pos, rad)
+        self._needs_rebuild = True
 
     # ---------------------------------------------------------------- set-up from global state
     def _localize(self) -> None:
@@ -237,7 +302,11 @@ class ParallelSimulation(Simulation):
     def _rebuild(self) -> None:
         p, d, comm = self.particles, self.domain, self.comm
         old_keys = self.neighbours.keys
-        longest_bond = _longest_bond(self)                        # ghosts still in place
+        if self._ghosts_dropped:            # particles were added: measured before that
+            longest_bond = self._added_longest_bond
+            self._ghosts_dropped = False
+        else:
+            longest_bond = _longest_bond(self)                    # ghosts still in place
         p.keep(np.arange(self._n_owned))                         # drop the ghosts
         if d.periodic_x:
             wrap_periodic_x(p.pos, p.pos0, p.circ_shift, d.lo[0], d.length_x)

@@ -1,0 +1,112 @@
+"""The one table of ESyS-Particle 2.3.5 names that dembatch deliberately does not provide.
+
+Every public name of ESyS's Python API (esys.lsm, esys.lsm.util, esys.lsm.geometry, the methods
+of LsmMpi, NRotSphere and RotSphere; recorded from Debian's esys-particle 2.3.5 in
+tests/data/esys_api/names.json) is either implemented by the compat layer or listed here with
+the reason. Keys are qualified as in names.json: ``"<section>.<name>"`` with the sections
+``esys.lsm``, ``esys.lsm.util``, ``esys.lsm.geometry``, ``esys.lsm.LsmMpi``,
+``esys.lsm.NRotSphere`` and ``esys.lsm.RotSphere``. Using a listed name (calling it,
+instantiating it, calling it as a method, or reaching into it) raises a one-line
+``UnsupportedEsysCall`` that names it and gives the reason; tests/test_esys_api_names.py checks
+that the table and the implemented names cover names.json exactly.
+
+A name of esys.lsm.geometry that esys.lsm.util also has (Vec3, BoundingBox, Quaternion, ...) is
+the util object in ESyS (geometry re-exports util); it is listed under esys.lsm.util only.
+"""
+from __future__ import annotations
+
+#: interaction-group parameter classes and field savers of the next issue
+NEXT = "not yet implemented (next issue: interaction groups / field savers)"
+#: names of the other work in progress (geometry packers, esys.lsm.util's value types)
+TODO = "not yet implemented"
+
+_PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere and "
+                  "RotSphere)")
+
+UNSUPPORTED: dict[str, str] = {
+    # ------------------------------------------------------------------ esys.lsm
+    **{f"esys.lsm.{n}": NEXT for n in (
+        # interaction laws and their build parameters
+        "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
+        "HertzMindlinViscoPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
+        "HertzianViscoElasticPrms", "LinearDashpotPrms", "LocalDampingPrms", "MeshGapBuildPrms",
+        "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
+        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
+        "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms", "RotLocalDampingPrms",
+        "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
+        "VWFrictionPrms",
+        # interaction-group handles and their id-pair containers
+        "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
+        "ParticleIdPairVector",
+        # field savers and their trigger
+        "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
+        "InteractionVectorFieldSaverPrms", "ParticleVectorFieldSaverPrms",
+        "TaggedInteractionScalarFieldSaverPrms", "TaggedParticleScalarFieldSaverPrms",
+        "TaggedParticleVectorFieldSaverPrms", "TriangleScalarFieldSaverPrms",
+        "TriangleVectorFieldSaverPrms", "MaxTriggerPrms",
+    )},
+    "esys.lsm.RotSphereVi": _PARTICLE_TYPE,
+    "esys.lsm.RotThermalSphere": _PARTICLE_TYPE,
+    "esys.lsm.InstallInfo": ("describes an ESyS installation (install directories, povray and "
+                             "vtk); dembatch is not one"),
+    "esys.lsm.Logging": "ESyS's wrapper of Python's logging module: use logging itself",
+
+    # ------------------------------------------------------------------ esys.lsm.util
+    "esys.lsm.util.BoundingSphere": TODO,
+    "esys.lsm.util.Quaternion": TODO,
+    "esys.lsm.util.seedDefaultRng": TODO,
+    "esys.lsm.util.InstallInfo": ("describes an ESyS installation (install directories, povray "
+                                  "and vtk); dembatch is not one"),
+    "esys.lsm.util.FileUtil": "ESyS's file helper for its tools: use shutil",
+    "esys.lsm.util.OptParse": "ESyS's optparse extension for its tools: use argparse",
+    "esys.lsm.util.PathSearcher": "ESyS's executable search helper: use shutil.which",
+    "esys.lsm.util.pathSearcher": "ESyS's executable search helper: use shutil.which",
+    "esys.lsm.util.Process": "ESyS's subprocess helper for its tools: use subprocess",
+    "esys.lsm.util.process": "ESyS's subprocess helper for its tools: use subprocess",
+    "esys.lsm.util.ThreadedWriter": "ESyS's subprocess helper for its tools: use subprocess",
+    "esys.lsm.util.getLogger": "ESyS's logging helper: use logging.getLogger",
+
+    # ------------------------------------------------------------------ esys.lsm.geometry
+    **{f"esys.lsm.geometry.{n}": TODO for n in (
+        "BoxPacker", "BoxPackerBase", "CubicBoxPacker", "CubicBoxPackerBase", "DistConnections",
+        "GougeConfig", "GougeConfigPrms", "Grain", "GrainCollection",
+        "GrainCollectionGrainIterator", "GrainCubicBoxPacker", "GrainRandomBoxPacker",
+        "GrainRandomBoxPackerBase", "GrainRndBoxPacker", "GrainRndPackPrms", "HollowBox",
+        "Orientation", "Packer", "ParticleCollection", "ParticleRndPackPrms",
+        "RandomBoxPackerBase", "RandomSpherePacker", "RandomSpherePackerBase",
+        "RndCubicBoxPackerBase", "RndGrainGen", "SimpleSphereCollection",
+        "SimpleSphereCollectionIterator", "SimpleSphereNeighbours", "SingleParticleGrainGen",
+        "SolidBox", "SphericalGrainGen", "SsNeighbourParticleIdPairIterator",
+        "TaggedIdConnectionIterator",
+    )},
+
+    # ------------------------------------------------------------------ LsmMpi
+    **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (
+        "addScalarTriangleSaveField", "addVectorTriangleSaveField",    # triangle field savers
+        "createBuoyancy",                                              # BuoyancyPrms
+        "createSphereBody", "getSphereBodyForce", "getSphereBodyPosition",
+        "moveSphereBodyBy",                                            # sphere bodies
+        "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
+    )},
+}
+
+
+def display_name(qualname: str) -> str:
+    """How an error names a table entry: methods as ``LsmMpi.createSphereBody``, module names in
+    full (``esys.lsm.HertzianElasticPrms``)."""
+    for cls in ("LsmMpi", "NRotSphere", "RotSphere"):
+        prefix = f"esys.lsm.{cls}."
+        if qualname.startswith(prefix):
+            return cls + "." + qualname[len(prefix):]
+    return qualname
+
+
+def reason(qualname: str) -> str:
+    return UNSUPPORTED[qualname]
+
+
+def in_section(section: str) -> dict[str, str]:
+    """{name: reason} of the table's entries of one section (e.g. ``"esys.lsm.LsmMpi"``)."""
+    prefix = section + "."
+    return {k[len(prefix):]: v for k, v in UNSUPPORTED.items()
+            if k.startswith(prefix) and "." not in k[len(prefix):]}
