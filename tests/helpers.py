@@ -2,8 +2,11 @@
 real CLI in a subprocess, read a job's series and state."""
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -38,3 +41,22 @@ def series(path) -> dict:
 
 def state(job_dir) -> dict:
     return json.loads((Path(job_dir) / "state.json").read_text())
+
+
+def run_esys_script(script: Path, cwd: Path) -> str:
+    """Run an ESyS script in this process (cwd: where it runs, its input files .msh / .geo
+    copied there first); returns what it printed."""
+    from engine.compat.script import run_script
+
+    for extra in script.parent.iterdir():  # input files the script reads (meshes, .geo)
+        if extra.suffix in (".msh", ".geo"):
+            shutil.copy(extra, cwd)
+    buf = io.StringIO()
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stdout(buf):
+            run_script(str(script))
+    finally:
+        os.chdir(old)
+    return buf.getvalue()

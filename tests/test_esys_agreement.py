@@ -11,17 +11,12 @@ must print exactly what ESyS printed.
 """
 from __future__ import annotations
 
-import contextlib
 import gzip
-import io
-import os
-import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
-
-from engine.compat.script import run_script
+from helpers import run_esys_script
 
 DATA = Path(__file__).parent / "data" / "esys"
 CASES = sorted(p.name for p in DATA.iterdir() if (p / "script.py").exists())
@@ -39,25 +34,10 @@ def _rows(text: str) -> dict[tuple[int, int], np.ndarray]:
     return rows
 
 
-def _run(script: Path, cwd: Path) -> str:
-    for extra in script.parent.iterdir():  # input files the script reads (meshes, .geo)
-        if extra.suffix in (".msh", ".geo"):
-            shutil.copy(extra, cwd)
-    buf = io.StringIO()
-    old = os.getcwd()
-    os.chdir(cwd)
-    try:
-        with contextlib.redirect_stdout(buf):
-            run_script(str(script))
-    finally:
-        os.chdir(old)
-    return buf.getvalue()
-
-
 @pytest.mark.parametrize("case", CASES)
 def test_trajectory_matches_esys(case, tmp_path):
     ref = _rows(gzip.open(DATA / case / "esys_stdout.txt.gz", "rt").read())
-    ours = _rows(_run(DATA / case / "script.py", tmp_path))
+    ours = _rows(run_esys_script(DATA / case / "script.py", tmp_path))
     assert ref, "reference data is empty"
     keys = sorted(ref)
     missing = [k for k in keys if k not in ours]
@@ -80,4 +60,4 @@ def test_tutorial_output_identical(script, tmp_path):
     if not (TUTORIAL / script).exists():
         pytest.skip(f"tutorial script {script} not found beside the checkout")
     expected = (Path(__file__).parent / "data" / "esys_tutorial" / f"{script}.stdout").read_text()
-    assert _run(TUTORIAL / script, tmp_path) == expected
+    assert run_esys_script(TUTORIAL / script, tmp_path) == expected

@@ -220,14 +220,7 @@ def _module_stub_lists():
     out = []
     for section, mod in (("esys.lsm", lsm), ("esys.lsm.util", util),
                          ("esys.lsm.geometry", geometry)):
-        marks = []
-        if section == "esys.lsm.geometry" and "RandomBoxPacker2D" in getattr(
-                mod, "UNSUPPORTED_NAMES", ()):
-            marks = [pytest.mark.xfail(strict=True, reason=(
-                "engine/compat/geometry.py (the geometry work, not this branch) keeps its own "
-                "stand-ins, one of them (RandomBoxPacker2D) no ESyS name; script.py hides them "
-                "behind the table's — drop them at merge"))]
-        out.append(pytest.param(section, mod, marks=marks, id=section))
+        out.append(pytest.param(section, mod, id=section))
     return out
 
 
@@ -237,5 +230,5 @@ def test_compat_modules_stub_only_esys_names(section, mod):
     wrong = [n for n in own if n not in NAMES[section]]
     assert not wrong, f"{mod.__name__} stubs names ESyS does not have: {wrong}"
     for name, obj in vars(mod).items():
-        if is_stub(obj):
-            assert obj.__esys_name__ == f"{section}.{name}"
+        if is_stub(obj):       # geometry re-exports util's names, stand-ins included
+            assert obj.__esys_name__ in (f"{section}.{name}", f"esys.lsm.util.{name}")

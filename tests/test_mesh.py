@@ -265,19 +265,16 @@ def test_particle_bounces_off_mesh(floor_path):
     assert sim.particles.pos[0, 1] > R
 
 
-def test_inactive_side_beyond_reach_feels_nothing(floor_path):
+def test_mesh_pushes_along_its_normal_from_below_too(floor_path):
+    """Debian's ESyS 2.3.5 does not turn a face's normal towards the particle (its source
+    does): a particle just below the floor, within the neighbour reach, is pushed up through
+    it by k (r - d), d its signed distance (measured: y = -0.58, r = 0.5 gets v = +1.08 after
+    one step of k_eff = 1000, dt = 0.001); one beyond the reach feels nothing."""
     sim, g = make_sim(floor_path, [[-2.0, -0.58, 1.5], [2.0, -0.7, -1.5]])
-    sim.run(5)
-    np.testing.assert_array_equal(sim.particles.force, 0.0)
-    np.testing.assert_array_equal(sim.meshes["floor_mesh"].force, 0.0)
-
-
-def test_normal_turns_to_the_particle_side(floor_path):
-    """ESyS turns each face normal towards the particle when the interaction is made: a particle
-    just below the floor is pushed further down, not sucked up through it."""
-    sim, g = make_sim(floor_path, [-2.0, -0.45, 1.5])
     sim.run(1)
-    np.testing.assert_allclose(sim.particles.force[0], [0, -k_eff() * 0.05, 0], rtol=1e-12)
+    np.testing.assert_allclose(sim.particles.force[0], [0, k_eff() * (R + 0.58), 0],
+                               rtol=1e-12)
+    np.testing.assert_array_equal(sim.particles.force[1], 0.0)
 
 
 def test_mesh_force_is_sum_of_particle_forces(floor_path):

@@ -434,7 +434,7 @@ def _particle_state(q) -> tuple:
 
 
 # ---------------------------------------------------------------------------- parameters
-class InteractionPrms(metaclass=abc.ABCMeta):
+class InteractionPrms(metaclass=abc.ABCMeta):  # noqa: B024 (an ABC for register())
     """ESyS's base class of the interaction parameter records (every registered law's record
     counts as one: ``isinstance(NRotElasticPrms(...), InteractionPrms)``)."""
 
@@ -469,7 +469,7 @@ class DampingPrms(InteractionPrms):
                         maxIterations=self.maxIterations)
 
 
-class FieldSaverPrms(metaclass=abc.ABCMeta):
+class FieldSaverPrms(metaclass=abc.ABCMeta):  # noqa: B024 (an ABC for register())
     """ESyS FieldSaverPrms(fieldName, fileName, fileFormat, beginTimeStep, endTimeStep,
     timeStepIncr): the base of the field saver records (createFieldSaver needs one of the
     concrete ones)."""
@@ -1178,11 +1178,13 @@ class LsmMpi:
 
     _TAGGED_PAIR = ("NRotElasticPrms", "RotElasticPrms", "NRotFrictionPrms", "FrictionPrms",
                     "RotFrictionPrms")
+    _TAGS_IGNORED = ("NRotFrictionPrms", "RotElasticPrms")   # by ESyS 2.3.5 itself
 
     def createInteractionGroupTagged(self, prms, *args, **kwargs):
         """ESyS createInteractionGroupTagged(prms, tag1, mask1, tag2, mask2) for the pair laws
-        NRotElastic, RotElastic, NRotFriction, Friction and RotFriction: the group takes only
-        the pairs whose tags fit (engine/pairs.py says how ESyS matches them);
+        NRotElastic, Friction and RotFriction: the group takes only the pairs whose tags fit
+        (engine/pairs.py says how ESyS matches them); for NRotFriction and RotElastic ESyS
+        2.3.5 ignores the tags (its workers never read them) and so does dembatch, with a note;
         createInteractionGroupTagged(NRotElasticWallPrms, tag, mask): the wall acts only on
         particles with (tag & mask) == (their tag & mask). Returns None."""
         name = type(prms).__name__
@@ -1201,6 +1203,14 @@ class LsmMpi:
                              f"or NRotElasticWallPrms, got {name}")
         t1, m1, t2, m2 = _bind(f"createInteractionGroupTagged({name}, tag1, mask1, tag2, mask2)",
                                ("tag1", "mask1", "tag2", "mask2"), args, kwargs)
+        if name in self._TAGS_IGNORED:
+            # ESyS 2.3.5's workers build these two untagged (TSubLattice::doAddPIG reads no
+            # tags for "Friction" and "RotElastic"): the group acts on every pair, as here
+            _int(t1, "tag1"), _int(m1, "mask1"), _int(t2, "tag2"), _int(m2, "mask2")
+            _note(f"createInteractionGroupTagged({name}): ESyS 2.3.5 ignores the tags for this "
+                  f"law and makes group {prms.name!r} act on all pairs; so does dembatch")
+            self.createInteractionGroup(prms)
+            return None
         self.createInteractionGroup(prms)
         g = self._sim.group(prms.name)
         g.set_tag_filter(_int(t1, "tag1"), _int(m1, "mask1"), _int(t2, "tag2"),

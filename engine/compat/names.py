@@ -17,8 +17,6 @@ from __future__ import annotations
 
 #: interaction-group parameter classes and field savers of the next issue
 NEXT = "not yet implemented (next issue: interaction groups / field savers)"
-#: names of the other work in progress (geometry packers, esys.lsm.util's value types)
-TODO = "not yet implemented"
 
 _PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere and "
                   "RotSphere)")
@@ -52,9 +50,6 @@ UNSUPPORTED: dict[str, str] = {
     "esys.lsm.Logging": "ESyS's wrapper of Python's logging module: use logging itself",
 
     # ------------------------------------------------------------------ esys.lsm.util
-    "esys.lsm.util.BoundingSphere": TODO,
-    "esys.lsm.util.Quaternion": TODO,
-    "esys.lsm.util.seedDefaultRng": TODO,
     "esys.lsm.util.InstallInfo": ("describes an ESyS installation (install directories, povray "
                                   "and vtk); dembatch is not one"),
     "esys.lsm.util.FileUtil": "ESyS's file helper for its tools: use shutil",
@@ -65,20 +60,6 @@ UNSUPPORTED: dict[str, str] = {
     "esys.lsm.util.process": "ESyS's subprocess helper for its tools: use subprocess",
     "esys.lsm.util.ThreadedWriter": "ESyS's subprocess helper for its tools: use subprocess",
     "esys.lsm.util.getLogger": "ESyS's logging helper: use logging.getLogger",
-
-    # ------------------------------------------------------------------ esys.lsm.geometry
-    **{f"esys.lsm.geometry.{n}": TODO for n in (
-        "BoxPacker", "BoxPackerBase", "CubicBoxPacker", "CubicBoxPackerBase", "DistConnections",
-        "GougeConfig", "GougeConfigPrms", "Grain", "GrainCollection",
-        "GrainCollectionGrainIterator", "GrainCubicBoxPacker", "GrainRandomBoxPacker",
-        "GrainRandomBoxPackerBase", "GrainRndBoxPacker", "GrainRndPackPrms", "HollowBox",
-        "Orientation", "Packer", "ParticleCollection", "ParticleRndPackPrms",
-        "RandomBoxPackerBase", "RandomSpherePacker", "RandomSpherePackerBase",
-        "RndCubicBoxPackerBase", "RndGrainGen", "SimpleSphereCollection",
-        "SimpleSphereCollectionIterator", "SimpleSphereNeighbours", "SingleParticleGrainGen",
-        "SolidBox", "SphericalGrainGen", "SsNeighbourParticleIdPairIterator",
-        "TaggedIdConnectionIterator",
-    )},
 
     # ------------------------------------------------------------------ LsmMpi
     **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (

@@ -10,7 +10,7 @@ import types
 
 import numpy as np
 
-from engine.compat import unsupported
+from engine.compat import stub
 from engine.compat.vec import BoundingBox, BoundingSphere, Quaternion, Vec3
 
 # ----------------------------------------------------------------------------------------------
@@ -56,46 +56,13 @@ def next_packer_seed() -> int:
     return (int(words[0]) << 31) ^ int(words[1])
 
 
+# ESyS's helper modules and functions for its own tools (not the modelling API): stand-ins of
+# the one table of unsupported names (engine/compat/names.py), which says why
 # ----------------------------------------------------------------------------------------------
-# ESyS's helper modules that are not part of the modelling API
-# ----------------------------------------------------------------------------------------------
-_HELPER_WHY = ("an ESyS helper for launching processes, parsing options and finding files, "
-               "not part of the modelling API")
-
-
-class _UnsupportedModule(types.ModuleType):
-    """A module name ESyS has that dembatch does not provide: any use raises."""
-
-    def __init__(self, name, why):
-        super().__init__(name)
-        self.__dict__["_why"] = why
-
-    def __getattr__(self, attr):
-        if attr.startswith("__"):
-            raise AttributeError(attr)
-        raise unsupported(f"{self.__name__}.{attr}", self.__dict__["_why"])
-
-    def __call__(self, *a, **k):
-        raise unsupported(self.__name__, self.__dict__["_why"])
-
-
-def _stub(qualname, why):
-    def f(*a, **k):
-        raise unsupported(qualname, why)
-    f.__name__ = qualname.rsplit(".", 1)[-1]
-    f.__doc__ = f"Not supported by dembatch ({why})."
-    return f
-
-
-FileUtil = _UnsupportedModule("esys.lsm.util.FileUtil", _HELPER_WHY)
-InstallInfo = _UnsupportedModule("esys.lsm.util.InstallInfo", _HELPER_WHY)
-OptParse = _UnsupportedModule("esys.lsm.util.OptParse", _HELPER_WHY)
-pathSearcher = _UnsupportedModule("esys.lsm.util.pathSearcher", _HELPER_WHY)
-process = _UnsupportedModule("esys.lsm.util.process", _HELPER_WHY)
-PathSearcher = _stub("esys.lsm.util.PathSearcher", _HELPER_WHY)
-Process = _stub("esys.lsm.util.Process", _HELPER_WHY)
-ThreadedWriter = _stub("esys.lsm.util.ThreadedWriter", _HELPER_WHY)
-getLogger = _stub("esys.lsm.util.getLogger", _HELPER_WHY)
+FileUtil, InstallInfo, OptParse, pathSearcher, process, PathSearcher, Process, ThreadedWriter, \
+    getLogger = (stub(f"esys.lsm.util.{n}") for n in (
+        "FileUtil", "InstallInfo", "OptParse", "pathSearcher", "process", "PathSearcher",
+        "Process", "ThreadedWriter", "getLogger"))
 
 #: ESyS's compiled module of these classes (esys.lsm.util.FoundationPy): the same classes.
 FoundationPy = types.ModuleType("esys.lsm.util.FoundationPy",
