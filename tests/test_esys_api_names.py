@@ -144,6 +144,8 @@ def test_from_esys_lsm_import_star_gives_every_esys_name(mods):
         restore_modules(saved)
     missing = sorted(set(NAMES["from esys.lsm import *"]) - set(ns))
     assert not missing, f"from esys.lsm import * lacks {missing}"
+    extra = sorted(set(ns) - set(NAMES["from esys.lsm import *"]) - {"__builtins__"})
+    assert extra == ["UnsupportedEsysCall"], f"from esys.lsm import * gives more: {extra}"
 
 
 def test_esys_extension_module_aliases(mods):

@@ -361,3 +361,30 @@ def test_gouge_write_is_esys_geo(tmp_path):
     assert tags.count(3) == g.getNumGrains() and tags.count(4) > 0 and 0 in tags
     g.writeVtkXml(str(tmp_path / "g.vtu"))
     assert (tmp_path / "g.vtu").read_text().startswith("<?xml")
+
+
+def test_simple_sphere_overloads_and_copies():
+    """ESyS's three SimpleSphere constructors; getters hand out copies (Vec3 is mutable);
+    geometry's Python submodules import as in ESyS."""
+    from engine.compat.script import install_esys_modules, restore_modules
+    saved = install_esys_modules()
+    try:
+        ns: dict = {}
+        exec("from esys.lsm.geometry import SimpleSphere\n"
+             "from esys.lsm.geometry.SingleParticleGrainGen import SingleParticleGrainGen\n"
+             "import esys.lsm.geometry.SphericalGrainGen as SGG\n"
+             "from esys.lsm.util import Vec3\n"
+             "a = SimpleSphere(3, Vec3(1, 2, 3), 0.5, 2.0)\n"
+             "b = SimpleSphere(id=4, posn=Vec3(0, 0, 1), radius=1.0, mass=1.0)\n"
+             "c = SimpleSphere(Vec3(5, 5, 5), 0.25, id=7, tag=2)\n"
+             "d = SimpleSphere(a)\n"
+             "v = a.getPosn(); v[0] = 9.0\n", ns)
+    finally:
+        restore_modules(saved)
+    a, b, c, d = ns["a"], ns["b"], ns["c"], ns["d"]
+    assert (a.getId(), list(a.getPosn()), a.getRadius(), a.getMass()) == (3, [1, 2, 3], 0.5, 2.0)
+    assert (b.getId(), list(b.getPosn()), b.getMass()) == (4, [0, 0, 1], 1.0)
+    assert (c.getId(), c.getTag(), c.getRadius(), c.getMass()) == (7, 2, 0.25, 0.25 ** 3)
+    assert (d.getId(), list(d.getPosn()), d.getMass()) == (3, [1, 2, 3], 2.0)
+    assert ns["SingleParticleGrainGen"].__name__ == "SingleParticleGrainGen"
+    assert hasattr(ns["SGG"], "ScaledMinMaxGrainGen")

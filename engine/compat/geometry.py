@@ -91,9 +91,37 @@ def _stream(seed, who):
 # spheres and collections
 # ----------------------------------------------------------------------------------------------
 class SimpleSphere(_LsmSimpleSphere):
-    """ESyS SimpleSphere(centre, radius, id=0, tag=0, mass=radius**3): a packer's sphere."""
+    """ESyS SimpleSphere: a packer's sphere, made as ESyS's three overloads allow:
+    SimpleSphere(centre=Vec3(0,0,0), radius=1.0, id=0, tag=0, mass=radius**3),
+    SimpleSphere(id, posn, radius, mass) (an int first, or the keyword posn) and
+    SimpleSphere(sphere) (a copy)."""
 
-    def __init__(self, centre=None, radius=1.0, id=0, tag=0, mass=None):
+    def __init__(self, *args, **kwargs):
+        if len(args) == 1 and not kwargs and isinstance(args[0], _LsmSimpleSphere):
+            o = args[0]
+            super().__init__(o.getId(), Vec3(o.getPosn()), o.getRadius(), o.getMass(),
+                             o.getTag())
+            return
+        if "posn" in kwargs or (args and isinstance(args[0], (int, np.integer))
+                                and not isinstance(args[0], bool)):
+            names = ("id", "posn", "radius", "mass")
+            if len(args) > 4:
+                raise TypeError("SimpleSphere(id, posn, radius, mass) takes 4 arguments")
+            got = dict(zip(names, args))
+            for k, v in kwargs.items():
+                if k not in names or k in got:
+                    raise TypeError(f"SimpleSphere(id, posn, radius, mass): unexpected or "
+                                    f"repeated argument {k!r}")
+                got[k] = v
+            missing = [n for n in names if n not in got]
+            if missing:
+                raise TypeError(f"SimpleSphere(id, posn, radius, mass): missing "
+                                f"{', '.join(missing)}")
+            super().__init__(got["id"], Vec3(got["posn"]), got["radius"], got["mass"], 0)
+            return
+        self._centre_form(*args, **kwargs)
+
+    def _centre_form(self, centre=None, radius=1.0, id=0, tag=0, mass=None):
         super().__init__(id, Vec3(centre if centre is not None else (0, 0, 0)), radius, mass,
                          tag)
 

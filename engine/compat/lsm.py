@@ -33,7 +33,7 @@ from engine.compat.fieldsavers import (
 )
 from engine.compat.names import in_section
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
-from engine.compat.vec import BoundingBox, Vec3
+from engine.compat.vec import Vec3
 from engine.domain import Domain
 from engine.laws import LAWS, prms_classes
 from engine.mesh import TriMesh, add_mesh, add_mesh2d, read_mesh2d, read_msh
@@ -187,13 +187,13 @@ class _Sphere:
         self._tag = int(tag)
 
     def getPosn(self):
-        return self._pos
+        return Vec3(self._pos)          # a copy, as ESyS's getters return (Vec3 is mutable)
 
     def setPosn(self, posn):
         self._pos = Vec3(posn)
 
     def getInitialPosn(self):
-        return self._init
+        return Vec3(self._init)
 
     def getRadius(self):
         return self._rad
@@ -207,7 +207,7 @@ class _Sphere:
         self._mass = float(m)
 
     def getVelocity(self):
-        return self._vel
+        return Vec3(self._vel)
 
     getLinearVelocity = getVelocity
 
@@ -1474,8 +1474,8 @@ globals().update(prms_classes())    # every registered law, by its ESyS name
 UNSUPPORTED_NAMES = tuple(_unsupported)
 
 __all__ = [
-    "LsmMpi", "NRotSphere", "RotSphere", "SimpleSphere", "Runnable", "CheckPointPrms",
-    "Vec3", "BoundingBox", "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms",
+    "LsmMpi", "NRotSphere", "RotSphere", "Runnable", "CheckPointPrms",
+    "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms",
     "InteractionScalarFieldSaverPrms", "WallVectorFieldSaverPrms", "RestartCheckPointPrms",
     "InteractionPrms", "DampingPrms", "FieldSaverPrms", "ParticleFieldSaverPrms",
     "InteractionFieldSaverPrms", "WallFieldSaverPrms", "checkMpiDimensions", "checkParticleType",

@@ -35,6 +35,8 @@ EXTENSION_ALIASES = {
     "esys.lsm.util.FoundationPy": "esys.lsm.util",
     "esys.lsm.geometry.GeometryPy": "esys.lsm.geometry",
 }
+#: ESyS's pure-Python submodules of esys.lsm.geometry (module objects of engine.compat.geometry)
+SUBMODULES = ("SingleParticleGrainGen", "SphericalGrainGen")
 #: stdlib modules esys.lsm.util (and so esys.lsm.geometry) has as names
 _UTIL_MODULES = {"os": os, "sys": sys, "subprocess": subprocess, "threading": threading}
 
@@ -82,6 +84,10 @@ def esys_modules() -> dict[str, types.ModuleType]:
     for alias, target in EXTENSION_ALIASES.items():
         mods[alias] = mods[target]
         setattr(mods[target], alias.rsplit(".", 1)[1], mods[target])
+    # ESyS's Python submodules of geometry (``from esys.lsm.geometry.SingleParticleGrainGen
+    # import SingleParticleGrainGen``): geometry's module objects of those names
+    for name in SUBMODULES:
+        mods[f"esys.lsm.geometry.{name}"] = geometry.__dict__[name]
     # ESyS's geometry module re-exports esys.lsm.util
     for k, v in list(util.__dict__.items()):
         if not k.startswith("_") and k not in geometry.__dict__ and k != "annotations":
