@@ -1160,6 +1160,9 @@ class LsmMpi:
             if f"esys.lsm.{name}" in in_section_lsm:
                 raise unsupported_name(f"esys.lsm.{name}")
             raise unsupported(f"createInteractionGroup({name})")
+        if getattr(prms, "rigid", False):
+            _note(f"{type(prms).__name__}(rigid=True): ESyS 2.3.5 never passes rigid to its "
+                  f"workers, so it has no effect there, nor here")
         self._engine().add_interaction(prms)
 
     def createGravity(self, prms):

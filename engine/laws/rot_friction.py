@@ -1,12 +1,16 @@
 """RotFriction: frictional contact between unbonded rotational spheres, with torques.
 
-ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu) and
-RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling).
+ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu, rigid=False,
+meanR_scaling=True) and RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True,
+rigid=False, meanR_scaling=True).
 
-Stiffnesses (FrictionPrms), G = E / (2 (1 + nu)):
-    3D: kn = pi E (r1 + r2) / 4,  ks = pi G (r1 + r2) / 4        2D: kn = pi E,  ks = pi G
-RotFrictionPrms: kn = normalK (r1 + r2)/4 and ks = shearK (r1 + r2)/4 in 3D when scaling, else as
-given.
+Stiffnesses k = K A / L in 3D when scaled (FrictionPrms always is; RotFrictionPrms when
+scaling), with L = r1 + r2 and A = ((r1 + r2)/2)^2 (meanR_scaling) or min(r1, r2)^2; in 2D, or
+unscaled, k = K. K is normalK / shearK, or for FrictionPrms pi E / pi G, G = E / (2 (1 + nu)).
+So with meanR_scaling, kn = K (r1 + r2)/4.
+``rigid`` (Wang's rigid-body-rotation friction) is accepted and, as in ESyS 2.3.5, has no
+effect: its master never sends it to the workers (measured, tests/data/esys/
+f_rot_friction_rigid is bit for bit the run without it).
 While d < r1 + r2, with D = x1 - x2 and contact point c = x2 + r2/(r1 + r2) D:
     F_n = kn (r1 + r2 - d) D/d                                   (on particle 1)
     v_ci = v_i + w_i x (c - x_i);  ds = (v_c2 - v_c1) dt minus its component along D
@@ -42,9 +46,10 @@ PI = np.pi
 
 
 @njit(cache=True, error_model="numpy")
-def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_scaled,
+def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, scale_mode,
                         mu_dyn, mu_static, periodic_x, lx, dt, hist, force, torque):
-    """kn = kn_coef * (r1 + r2) when radius_scaled, else kn_coef (likewise ks)."""
+    """kn = kn_coef * s with s = 1 (scale_mode 0), r1 + r2 (1) or min(r1, r2)^2 / (r1 + r2)
+    (2); likewise ks."""
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
@@ -55,8 +60,15 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_
                 hist[q, c] = 0.0
             continue
         d = np.sqrt(d2)
-        kn = kn_coef * rsum if radius_scaled else kn_coef
-        ks = ks_coef * rsum if radius_scaled else ks_coef
+        if scale_mode == 1:
+            sc = rsum
+        elif scale_mode == 2:
+            rmin = min(rad[i], rad[j])
+            sc = rmin * rmin / rsum
+        else:
+            sc = 1.0
+        kn = kn_coef * sc
+        ks = ks_coef * sc
         fn_mag = kn * (rsum - d)
         nx = dx / d
         ny = dy / d
@@ -104,6 +116,18 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, radius_
         torque[j, 2] -= l2x * fsy - l2y * fsx
 
 
+def _check_flags(who, prms) -> None:
+    for flag in ("rigid", "meanR_scaling"):
+        object.__setattr__(prms, flag, check_bool(who, flag, getattr(prms, flag)))
+
+
+def _scaling(scaling: bool, mean_r: bool, ctx: Context) -> tuple[int, float]:
+    """(scale_mode of rot_friction_forces, factor on K): see the module docstring."""
+    if not scaling or ctx.two_d:
+        return 0, 1.0
+    return (1, 0.25) if mean_r else (2, 1.0)
+
+
 #: per-pair history of both frictional laws: the shear spring force and the slipping flag
 ROT_FRICTION_HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping")
 
@@ -118,6 +142,8 @@ class FrictionPrms:
     poissonsRatio: float
     dynamicMu: float
     staticMu: float
+    rigid: bool = False
+    meanR_scaling: bool = True
 
     def __post_init__(self):
         who = "FrictionPrms"
@@ -131,17 +157,16 @@ class FrictionPrms:
         object.__setattr__(self, "poissonsRatio", float(nu))
         object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
         object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
+        _check_flags(who, self)
 
     @property
     def shear_modulus(self) -> float:
         return self.youngsModulus / (2.0 * (1.0 + self.poissonsRatio))
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
-        if ctx.two_d:
-            kn, ks, scaled = PI * self.youngsModulus, PI * self.shear_modulus, False
-        else:
-            kn, ks, scaled = PI * self.youngsModulus * 0.25, PI * self.shear_modulus * 0.25, True
-        rot_friction_forces(p.pos, p.vel, p.angvel, p.rad, pi, pj, kn, ks, scaled,
+        mode, f = _scaling(True, self.meanR_scaling, ctx)
+        kn, ks = PI * self.youngsModulus * f, PI * self.shear_modulus * f
+        rot_friction_forces(p.pos, p.vel, p.angvel, p.rad, pi, pj, kn, ks, mode,
                             self.dynamicMu, self.staticMu, ctx.periodic_x, ctx.lx, ctx.dt, hist,
                             p.force, p.torque)
 
@@ -149,7 +174,8 @@ class FrictionPrms:
 @law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching")
 @dataclass(frozen=True)
 class RotFrictionPrms:
-    """ESyS RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True)."""
+    """ESyS RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True,
+    rigid=False, meanR_scaling=True)."""
 
     name: str
     normalK: float
@@ -157,6 +183,8 @@ class RotFrictionPrms:
     staticMu: float
     shearK: float
     scaling: bool = True
+    rigid: bool = False
+    meanR_scaling: bool = True
 
     def __post_init__(self):
         who = "RotFrictionPrms"
@@ -166,10 +194,10 @@ class RotFrictionPrms:
         object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
         object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
         object.__setattr__(self, "scaling", check_bool(who, "scaling", self.scaling))
+        _check_flags(who, self)
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
-        scaled = self.scaling and not ctx.two_d
-        f = 0.25 if scaled else 1.0
+        mode, f = _scaling(self.scaling, self.meanR_scaling, ctx)
         rot_friction_forces(p.pos, p.vel, p.angvel, p.rad, pi, pj, self.normalK * f,
-                            self.shearK * f, scaled, self.dynamicMu, self.staticMu,
+                            self.shearK * f, mode, self.dynamicMu, self.staticMu,
                             ctx.periodic_x, ctx.lx, ctx.dt, hist, p.force, p.torque)
