@@ -108,7 +108,7 @@ def test_array_runs_every_job_and_no_duplicates(tmp_path):
 
 @pytest.mark.slow
 def test_time_limit_checkpoint_and_continue_until_done(tmp_path):
-    # a block that jams on a small outlet keeps its ~1600 particles: ~100 s of work on this
+    # a block that jams on a small outlet keeps its ~1600 particles: 50-100 s of work on this
     # kind of machine, while SLURM signals each allocation within its first 30 s
     steps = 1000000
     shape = {"width": 8.0, "outlet": 2.0}
@@ -120,9 +120,11 @@ def test_time_limit_checkpoint_and_continue_until_done(tmp_path):
     st = wait_done(root, 1, 900)[0]
     assert st["status"] == "done", st
     state = json.loads((root / "job1" / "state.json").read_text())
-    assert state["attempts"] >= 3, state                       # at least three allocations
+    # more than one allocation, every one but the last ended by SLURM's signal (how many
+    # depends on the machine's speed: ~100 s of work, ~30 s per allocation)
+    assert state["attempts"] >= 2, state
     log = (root / "job1" / "log.txt").read_text()
-    assert log.count("interrupted by SIGUSR1") >= 2
+    assert log.count("interrupted by SIGUSR1") >= state["attempts"] - 1 >= 1
     got = series(root / "job1" / "series.h5")
     for k in ref:
         assert np.array_equal(ref[k][0], got[k][0]) and np.array_equal(ref[k][1], got[k][1]), k
