@@ -138,3 +138,24 @@ def test_bonded_mesh_and_servo_tutorial_scripts_run(script, helpers, outputs, tm
         lines = (tmp_path / "nbonds.dat").read_text().splitlines()
         assert len(lines) == 201 and float(lines[0]) > 2000      # ~2400 brittle bonds
         assert (tmp_path / "out_Position.dat").read_text().count("\n") == 21
+
+
+def test_time_step_size_may_come_after_the_particles(tmp_path):
+    """As in ESyS, particles, walls and groups may come before setTimeStepSize; only a run
+    without one is an error (one line)."""
+    setup = ("sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
+             "sim.initNeighbourSearch(particleType='NRotSphere', gridSpacing=2.5, "
+             "verletDist=0.5)\n"
+             "sim.setSpatialDomain(BoundingBox(Vec3(-5,-5,-5), Vec3(5,5,5)))\n"
+             "sim.createParticle(NRotSphere(id=0, posn=Vec3(0,0,0), radius=1.0, mass=1.0))\n"
+             "sim.createInteractionGroup(GravityPrms(name='g', acceleration=Vec3(0,-10,0)))\n")
+    s = _script(tmp_path, setup + "sim.setTimeStepSize(0.01)\nsim.setNumTimeSteps(10)\n"
+                "sim.run()\nprint(sim.getParticleList()[0].getVelocity())\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert [float(v) for v in r.stdout.split()] == pytest.approx([0.0, -1.0, 0.0])
+    s = _script(tmp_path, setup + "sim.setNumTimeSteps(10)\nsim.run()\n")
+    r = dembatch("esys", str(s), cwd=tmp_path)
+    assert r.returncode == 1
+    assert r.stderr.strip() == ("error: s.py:9: setTimeStepSize must be called before the "
+                                "first time step")

@@ -870,11 +870,10 @@ class LsmMpi:
             if self._domain is None:
                 raise ValueError("setSpatialDomain must be called before particles, walls or "
                                  "interactions are created")
-            if self._dt is None:
-                raise ValueError("setTimeStepSize must be called before particles, walls or "
-                                 "interactions are created")
-            self._sim = Simulation(self._domain, self._grid, self._verlet, self._dt,
-                                   self._particle_type)
+            # ESyS takes particles, walls and groups before setTimeStepSize: the engine gets a
+            # stand-in step until then (nothing before the run uses it; _stepping checks)
+            self._sim = Simulation(self._domain, self._grid, self._verlet,
+                                   1.0 if self._dt is None else self._dt, self._particle_type)
             self._sim.timer = self._timer
 
     def _stepping(self) -> Simulation:
@@ -882,6 +881,8 @@ class LsmMpi:
         launched with ``mpiexec -n N`` (N ranks, whatever numWorkerProcesses says;
         mpiDimList, if given, must fit N)."""
         sim = self._engine()
+        if self._dt is None:
+            raise ValueError("setTimeStepSize must be called before the first time step")
         if not self._split:
             self._split = True
             from engine.parallel import make_parallel, world
