@@ -442,7 +442,8 @@ class InteractionPrms(metaclass=abc.ABCMeta):  # noqa: B024 (an ABC for register
 class DampingPrms(InteractionPrms):
     """ESyS DampingPrms(type, name, viscosity, maxIterations=100), used with createDamping
     (ESyS's deprecated form) or createInteractionGroup: type "Damping" is LinDampingPrms,
-    "RotDamping" RotDampingPrms."""
+    "RotDamping" RotDampingPrms, "LocalDamping" / "RotLocalDamping" a LocalDampingPrms /
+    RotLocalDampingPrms of viscosity 0 (see record())."""
 
     KINDS = {"Damping": "LinDampingPrms", "RotDamping": "RotDampingPrms",
              "LocalDamping": "LocalDampingPrms", "RotLocalDamping": "RotLocalDampingPrms",
@@ -461,10 +462,19 @@ class DampingPrms(InteractionPrms):
         return self.name
 
     def record(self):
-        """The engine's parameter record for this damping."""
+        """The engine's parameter record for this damping. For "LocalDamping" and
+        "RotLocalDamping", ESyS 2.3.5's master sends a DampingPrms's fields in the order of a
+        viscous damping's and its workers read the viscosity where the first component of the
+        reference velocity (0) is: the group damps nothing (checked against the binary). The
+        record here has viscosity 0 likewise, with a note."""
         cls = LAWS.get(self.KINDS[self.type])
         if cls is None:
             raise unsupported_name(f"esys.lsm.{self.KINDS[self.type]}")
+        if self.type in ("LocalDamping", "RotLocalDamping"):
+            _note(f"DampingPrms(type={self.type!r}): ESyS 2.3.5's workers read its viscosity "
+                  f"as 0, so the group damps nothing there, nor here; use "
+                  f"{self.KINDS[self.type]}(name, viscosity)")
+            return cls.prms(name=self.name, viscosity=0.0)
         return cls.prms(name=self.name, viscosity=self.viscosity,
                         maxIterations=self.maxIterations)
 

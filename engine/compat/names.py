@@ -27,10 +27,10 @@ UNSUPPORTED: dict[str, str] = {
         # interaction laws and their build parameters
         "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
         "HertzMindlinViscoPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
-        "HertzianViscoElasticPrms", "LinearDashpotPrms", "LocalDampingPrms", "MeshGapBuildPrms",
+        "HertzianViscoElasticPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
-        "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms", "RotLocalDampingPrms",
+        "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         "VWFrictionPrms",
         # interaction-group handles and their id-pair containers
