@@ -1,7 +1,8 @@
 """The damping and body-force laws of ESyS 2.3.5 beyond viscous damping: LocalDamping and
-RotLocalDamping (engine/laws/local_damping.py). Their trajectories against ESyS itself are
-tests/data/esys/j_local_damping*; here: the formula on single particles, the parameter checks,
-a bit-for-bit resume through a checkpoint in a new process, and one rank against two."""
+RotLocalDamping (engine/laws/local_damping.py), ABCDamping (engine/laws/abc_damping.py). Their
+trajectories against ESyS itself are tests/data/esys/j_local_damping* and k_abc_damping; here:
+the formula on single particles, the parameter checks, a bit-for-bit resume through a checkpoint
+in a new process, and one rank against two."""
 from __future__ import annotations
 
 import os
@@ -67,6 +68,41 @@ def test_local_damping_settles_the_heap():
     sim.run(2000)
     assert rows[-1] < 0.05 * max(rows)                       # damped to rest
     assert sim.particles.pos[:, 1].min() > 0.0                # held up by the floor
+
+
+def _abc(**kw):
+    from engine import ABCDampingPrms
+    args = dict(type="ABCDamping", name="abc", viscosity=2.0, maxIterations=100,
+                Vref=(0.1, 0, 0), pos=(-1, 0, 0), normal=(1, 0, 0), c1=0.5)
+    return ABCDampingPrms(**dict(args, **kw))
+
+
+def test_abc_damping_viscosity_decays_with_the_initial_distance_to_the_plane():
+    class P:
+        vel = np.array([[1.1, 0, 0], [1.1, 0, 0]])
+        force = np.zeros((2, 3))
+        inv_mass = np.array([1.0, 1.0])
+        pos0 = np.array([[-1.0, 5, 5], [3.0, 0, 0]])      # distances 0 and 4
+    _abc().apply(P, CTX)
+    # converged v_rel solves v_rel = (v - Vref) / (1 + dt visc): F = -visc m v_rel
+    for k, visc in enumerate((2.0, 2.0 * np.exp(-2.0))):
+        assert P.force[k, 0] == pytest.approx(-visc * 1.0 / (1 + CTX.dt * visc), rel=1e-6)
+    assert np.all(P.force[:, 1:] == 0)
+
+
+@pytest.mark.parametrize("kw, match", [({"type": "Damping"}, "type"),
+                                       ({"viscosity": -1.0}, "viscosity"),
+                                       ({"maxIterations": 0}, "maxIterations"),
+                                       ({"pos": (0, 0)}, "pos"), ({"c1": "x"}, "c1")])
+def test_abc_damping_parameters_are_checked(kw, match):
+    with pytest.raises(ValueError, match=match):
+        _abc(**kw)
+
+
+def test_damping_prms_abc_kind_is_a_one_line_error():
+    from engine.compat.lsm import DampingPrms
+    with pytest.raises(ValueError, match="use ABCDampingPrms"):
+        DampingPrms("ABCDamping", "d", 0.3, 100).record()
 
 
 @pytest.mark.slow

@@ -470,6 +470,10 @@ class DampingPrms(InteractionPrms):
         cls = LAWS.get(self.KINDS[self.type])
         if cls is None:
             raise unsupported_name(f"esys.lsm.{self.KINDS[self.type]}")
+        if self.type == "ABCDamping":
+            raise ValueError("DampingPrms(type='ABCDamping') has no plane nor c1 (ESyS's workers "
+                             "would read them past its fields): use ABCDampingPrms(type, name, "
+                             "viscosity, maxIterations, Vref, pos, normal, c1)")
         if self.type in ("LocalDamping", "RotLocalDamping"):
             _note(f"DampingPrms(type={self.type!r}): ESyS 2.3.5's workers read its viscosity "
                   f"as 0, so the group damps nothing there, nor here; use "

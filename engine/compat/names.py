@@ -25,7 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
+        "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
         "HertzMindlinViscoPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
         "HertzianViscoElasticPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
