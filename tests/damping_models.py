@@ -72,4 +72,13 @@ def abc_damping():
     return sim
 
 
-MODELS = {"local_damping": local_damping, "abc_damping": abc_damping}
+def buoyancy():
+    """The abc_damping box with LinDamping instead, half filled with a fluid: buoyancy."""
+    from engine import BuoyancyPrms, LinDampingPrms
+    sim = abc_damping()
+    sim.add_interaction(BuoyancyPrms("buoy", (0, -9.81, 0), 0.15, 2.0))
+    sim.add_interaction(LinDampingPrms("lin", 0.05, 100))
+    return sim
+
+
+MODELS = {"local_damping": local_damping, "abc_damping": abc_damping, "buoyancy": buoyancy}

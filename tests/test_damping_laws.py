@@ -1,6 +1,7 @@
 """The damping and body-force laws of ESyS 2.3.5 beyond viscous damping: LocalDamping and
-RotLocalDamping (engine/laws/local_damping.py), ABCDamping (engine/laws/abc_damping.py). Their
-trajectories against ESyS itself are tests/data/esys/j_local_damping* and k_abc_damping; here:
+RotLocalDamping (engine/laws/local_damping.py), ABCDamping (engine/laws/abc_damping.py),
+Buoyancy (engine/laws/buoyancy.py). Their trajectories against ESyS itself are
+tests/data/esys/j_local_damping*, k_abc_damping and l_buoyancy; here:
 the formula on single particles, the parameter checks, a bit-for-bit resume through a checkpoint
 in a new process, and one rank against two."""
 from __future__ import annotations
@@ -103,6 +104,35 @@ def test_damping_prms_abc_kind_is_a_one_line_error():
     from engine.compat.lsm import DampingPrms
     with pytest.raises(ValueError, match="use ABCDampingPrms"):
         DampingPrms("ABCDamping", "d", 0.3, 100).record()
+
+
+@pytest.mark.parametrize("two_d", [False, True])
+def test_buoyancy_is_the_weight_of_the_displaced_fluid(two_d):
+    from engine import BuoyancyPrms
+
+    class P:
+        pos = np.array([[0, 5.0, 0], [0, 1.5, 0], [0, 0.5, 0], [0, -3.0, 0]])
+        rad = np.ones(4)
+        force = np.zeros((4, 3))
+    BuoyancyPrms("b", (0, -2.0, 0), 3.0, 1.0).apply(P, Context(1e-3, two_d, False, 0.0))
+    if two_d:
+        th = 2 * np.arccos(0.5)
+        vol = [0.0, 0.5 * (th - np.sin(th)), np.pi * (np.pi - 0.5 * (th - np.sin(th))), np.pi]
+    else:
+        cap = np.pi * 0.25 * (3 - 0.5) / 3                     # a cap 0.5 deep
+        vol = [0.0, cap, 4 * np.pi / 3 - cap, 4 * np.pi / 3]
+    assert np.allclose(P.force[:, 1], 6.0 * np.array(vol), rtol=1e-14, atol=0)
+    assert np.all(P.force[:, [0, 2]] == 0)
+
+
+@pytest.mark.parametrize("args, match", [(("b", (0, 0, 0), 1.0, 0.0), "acceleration"),
+                                         (("b", (0, -1), 1.0, 0.0), "acceleration"),
+                                         (("b", (0, -1, 0), -1.0, 0.0), "fluidDensity"),
+                                         (("b", (0, -1, 0), 1.0, "x"), "fluidHeight")])
+def test_buoyancy_parameters_are_checked(args, match):
+    from engine import BuoyancyPrms
+    with pytest.raises(ValueError, match=match):
+        BuoyancyPrms(*args)
 
 
 @pytest.mark.slow

@@ -1186,6 +1186,12 @@ class LsmMpi:
             raise ValueError(f"createGravity needs GravityPrms, got {type(prms).__name__}")
         self.createInteractionGroup(prms)
 
+    def createBuoyancy(self, prms):
+        """ESyS createBuoyancy(BuoyancyPrms(...)) (as createInteractionGroup)."""
+        if type(prms).__name__ != "BuoyancyPrms":
+            raise ValueError(f"createBuoyancy needs BuoyancyPrms, got {type(prms).__name__}")
+        self.createInteractionGroup(prms)
+
     def createDamping(self, prms):
         """ESyS createDamping(prms), deprecated there: DampingPrms(type, ...) or
         LinDampingPrms / RotDampingPrms (as createInteractionGroup)."""

@@ -25,7 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
+        "CappedNRotBondPrms", "HertzMindlinPrms",
         "HertzMindlinViscoPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
         "HertzianViscoElasticPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
@@ -64,7 +64,6 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ LsmMpi
     **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (
         "addScalarTriangleSaveField", "addVectorTriangleSaveField",    # triangle field savers
-        "createBuoyancy",                                              # BuoyancyPrms
         "createSphereBody", "getSphereBodyForce", "getSphereBodyPosition",
         "moveSphereBodyBy",                                            # sphere bodies
         "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
