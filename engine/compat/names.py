@@ -27,7 +27,7 @@ UNSUPPORTED: dict[str, str] = {
         # interaction laws and their build parameters
         "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
         "HertzMindlinViscoPrms", "HertzianViscoElasticFrictionPrms",
-        "HertzianViscoElasticPrms", "LinearDashpotPrms", "LocalDampingPrms", "MeshGapBuildPrms",
+        "LinearDashpotPrms", "LocalDampingPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms", "RotLocalDampingPrms",
