@@ -26,7 +26,7 @@ UNSUPPORTED: dict[str, str] = {
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
         "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
-        "HertzMindlinViscoPrms", "HertzianViscoElasticFrictionPrms",
+        "HertzMindlinViscoPrms",
         "LinearDashpotPrms", "LocalDampingPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",

@@ -1,0 +1,114 @@
+"""HertzianViscoElasticFriction: the visco-elastic Hertz repulsion of HertzianViscoElasticPrms
+plus a Coulomb-limited linear shear spring (ESyS HertzianViscoElasticFrictionPrms).
+
+While d < r1 + r2, with D = x1 - x2, d = |D|, n = D/d, dn = r1 + r2 - d, dn' = -n . (v1 - v2),
+R = 1 / (1/r1 + 1/r2):
+    F_n = max(2 E sqrt(R) / (3 (1 - nu^2)) (dn^(3/2) + A sqrt(dn) dn'), 0) n   (on particle 1)
+    dF  = shearK (v2 - v1) dt, minus its component along D     (centre velocities only: the
+          spins do not enter the slip, as in ESyS 2.3.5)
+    F_s = F_s + dF;  if |F_s| > dynamicMu |F_n|: F_s = dynamicMu |F_n| F_s / |F_s|  (slipping)
+    particle 1: F_n + F_s, particle 2: -(F_n + F_s), and no torque: measured on ESyS 2.3.5
+    (Debian's build), the shear force leaves RotSpheres' spins unchanged, although its source
+    applies it at the contact point (tests/data/esys/j_hertzian_viscoelastic_friction: spinning
+    RotSpheres sliding on each other; with the torque the runs part after 660 steps)
+Out of contact F_s is reset to zero, and so is every pair's F_s at each neighbour-list rebuild:
+ESyS keeps this law in its history-free pair storage, which recreates all its interactions at
+each rebuild (measured: the shear force drops to one increment at the rebuild, in contact).
+dt is the time step size when the group is created, as
+ESyS's createInteractionGroup takes it. History per pair: F_s (3 values) and the slipping flag.
+Parameters (ESyS names): A, damping constant (time); E, Young's modulus (force / length^2);
+nu, Poisson's ratio (-1 < nu < 0.5); dynamicMu, friction coefficient; shearK, shear spring
+stiffness (force / length, not scaled by the radii).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from engine.laws.base import Context, check_name, check_nonneg, check_positive
+from engine.laws.hertzian_elastic import check_poisson
+from engine.laws.hertzian_visco_elastic import visco_normal_force
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
+from engine.pairs import PairGroup
+
+
+@njit(cache=True, error_model="numpy")
+def hertzian_visco_elastic_friction_forces(pos, vel, rad, pi, pj, coef, a, mu, ks, periodic_x,
+                                           lx, dt, hist, force):
+    for q in range(pi.shape[0]):
+        i = pi[q]
+        j = pj[q]
+        dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
+        rsum = rad[i] + rad[j]
+        if d2 >= rsum * rsum:
+            for c in range(4):
+                hist[q, c] = 0.0
+            continue
+        d = np.sqrt(d2)
+        fn = visco_normal_force(vel, rad, i, j, dx, dy, dz, d, coef, a)
+        # shear increment from the relative displacement of the centres in one step
+        sx = ks * (vel[j, 0] * dt - vel[i, 0] * dt)
+        sy = ks * (vel[j, 1] * dt - vel[i, 1] * dt)
+        sz = ks * (vel[j, 2] * dt - vel[i, 2] * dt)
+        sn = (sx * dx + sy * dy + sz * dz) / d2
+        fsx = hist[q, 0] + (sx - sn * dx)
+        fsy = hist[q, 1] + (sy - sn * dy)
+        fsz = hist[q, 2] + (sz - sn * dz)
+        fs = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
+        slipping = fs > mu * fn
+        if slipping:
+            c = mu * fn / fs
+            fsx *= c
+            fsy *= c
+            fsz *= c
+        hist[q, 0] = fsx
+        hist[q, 1] = fsy
+        hist[q, 2] = fsz
+        hist[q, 3] = 1.0 if slipping else 0.0
+        f = fn / d
+        add_pair_force(force, i, j, f * dx + fsx, f * dy + fsy, f * dz + fsz)
+
+
+class RebuiltPairGroup(PairGroup):
+    """A pair group whose history starts again from zero at each neighbour-list rebuild (ESyS's
+    ParallelInteractionStorage_NE); other re-selections (exclusions changed) keep it."""
+
+    def on_rebuild(self, sim, old_keys) -> None:
+        super().on_rebuild(sim, old_keys)
+        if old_keys is not None:
+            self.history[:] = 0.0
+
+
+HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping")
+
+
+@law("pair", group=RebuiltPairGroup, history=HISTORY, count="touching")
+@dataclass(frozen=True)
+class HertzianViscoElasticFrictionPrms:
+    """ESyS HertzianViscoElasticFrictionPrms(name, A, E, nu, dynamicMu, shearK); see the module
+    docstring."""
+
+    name: str
+    A: float
+    E: float
+    nu: float
+    dynamicMu: float
+    shearK: float
+
+    def __post_init__(self):
+        who = "HertzianViscoElasticFrictionPrms"
+        check_name(who, self.name)
+        object.__setattr__(self, "A", check_nonneg(who, "A", self.A))
+        object.__setattr__(self, "E", check_positive(who, "E", self.E))
+        object.__setattr__(self, "nu", check_poisson(who, "nu", self.nu))
+        object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
+        object.__setattr__(self, "shearK", check_nonneg(who, "shearK", self.shearK))
+
+    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+        coef = 2.0 * self.E / (3.0 * (1.0 - self.nu * self.nu))
+        hertzian_visco_elastic_friction_forces(
+            p.pos, p.vel, p.rad, pi, pj, coef, self.A, self.dynamicMu, self.shearK,
+            ctx.periodic_x, ctx.lx, ctx.dt, hist, p.force)
