@@ -10,6 +10,7 @@ LAWS = {
     "HertzianViscoElasticPrms": lambda m: m.HertzianViscoElasticPrms("contacts", 0.01, 1e4, 0.3),
     "HertzianViscoElasticFrictionPrms":
         lambda m: m.HertzianViscoElasticFrictionPrms("contacts", 0.01, 1e4, 0.3, 0.4, 500.0),
+    "HertzMindlinPrms": lambda m: m.HertzMindlinPrms("contacts", 1e4, 0.3, 0.4),
 }
 
 

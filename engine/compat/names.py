@@ -25,7 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms", "HertzMindlinPrms",
+        "ABCDampingPrms", "BuoyancyPrms", "CappedNRotBondPrms",
         "HertzMindlinViscoPrms",
         "LinearDashpotPrms", "LocalDampingPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
