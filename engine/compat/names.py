@@ -25,9 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "HertzMindlinPrms",
-        "HertzMindlinViscoPrms", "HertzianElasticPrms", "HertzianViscoElasticFrictionPrms",
-        "HertzianViscoElasticPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
+        "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
