@@ -51,10 +51,10 @@ def _script(tmp_path, body: str) -> Path:
 
 def test_unsupported_prms_is_one_line_error(tmp_path):
     s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
-                          "b = HertzianElasticPrms(name='b', youngsModulus=1.0)\n")
+                          "b = RotBondPrms(name='b', normalK=1.0)\n")
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
-    assert r.stderr.strip() == ("error: s.py:4: esys.lsm.HertzianElasticPrms is not supported by "
+    assert r.stderr.strip() == ("error: s.py:4: esys.lsm.RotBondPrms is not supported by "
                                 "dembatch: not yet implemented (next issue: interaction groups "
                                 "/ field savers)")
 
