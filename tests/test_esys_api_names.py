@@ -144,7 +144,9 @@ def test_from_esys_lsm_import_star_gives_every_esys_name(mods):
         restore_modules(saved)
     missing = sorted(set(NAMES["from esys.lsm import *"]) - set(ns))
     assert not missing, f"from esys.lsm import * lacks {missing}"
-    extra = sorted(set(ns) - set(NAMES["from esys.lsm import *"]) - {"__builtins__"})
+    from engine.laws.registry import prms_classes
+    plug_ins = set(prms_classes())          # laws registered by a user (tests/plugin_law.py)
+    extra = sorted(set(ns) - set(NAMES["from esys.lsm import *"]) - {"__builtins__"} - plug_ins)
     assert extra == ["UnsupportedEsysCall"], f"from esys.lsm import * gives more: {extra}"
 
 

@@ -26,6 +26,14 @@ def check_finite(law: str, name: str, value) -> float:
     return float(value)
 
 
+def check_poisson(law: str, name: str, value) -> float:
+    """A Poisson's ratio: finite, in (-1, 0.5)."""
+    nu = check_finite(law, name, value)
+    if not -1.0 < nu < 0.5:
+        raise ValueError(f"{law}: {name} must be in (-1, 0.5), got {value!r}")
+    return nu
+
+
 def check_positive(law: str, name: str, value) -> float:
     v = check_finite(law, name, value)
     if not v > 0:

@@ -22,10 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_name, check_nonneg, check_positive
-from engine.laws.hertzian_elastic import check_poisson
+from engine.laws.base import Context, check_name, check_nonneg, check_poisson, check_positive
 from engine.laws.hertzian_visco_elastic_friction import HISTORY, RebuiltPairGroup
-from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.pairwise import add_pair_force, coulomb_limit, separation
 from engine.laws.registry import law
 
 
@@ -54,17 +53,7 @@ def hertz_mindlin_forces(pos, vel, rad, pi, pj, e_mod, nu, mu, periodic_x, lx, d
         fsx = hist[q, 0] + kt * (sx - sn * nx)
         fsy = hist[q, 1] + kt * (sy - sn * ny)
         fsz = hist[q, 2] + kt * (sz - sn * nz)
-        fs = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
-        slipping = fs > mu * fn
-        if slipping:
-            c = mu * fn / fs
-            fsx *= c
-            fsy *= c
-            fsz *= c
-        hist[q, 0] = fsx
-        hist[q, 1] = fsy
-        hist[q, 2] = fsz
-        hist[q, 3] = 1.0 if slipping else 0.0
+        fsx, fsy, fsz = coulomb_limit(hist, q, fsx, fsy, fsz, mu * fn)
         add_pair_force(force, i, j, fn * nx + fsx, fn * ny + fsy, fn * nz + fsz)
 
 

@@ -16,16 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_finite, check_name, check_positive
+from engine.laws.base import Context, check_name, check_poisson, check_positive
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
-
-
-def check_poisson(who: str, name: str, value) -> float:
-    nu = check_finite(who, name, value)
-    if not -1.0 < nu < 0.5:
-        raise ValueError(f"{who}: {name} must be in (-1, 0.5), got {value!r}")
-    return nu
 
 
 @njit(cache=True, error_model="numpy")

@@ -17,8 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_name, check_nonneg, check_positive
-from engine.laws.hertzian_elastic import check_poisson
+from engine.laws.base import Context, check_name, check_nonneg, check_poisson, check_positive
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 

@@ -27,10 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from engine.laws.base import Context, check_name, check_nonneg, check_positive
-from engine.laws.hertzian_elastic import check_poisson
+from engine.laws.base import Context, check_name, check_nonneg, check_poisson, check_positive
 from engine.laws.hertzian_visco_elastic import visco_normal_force
-from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.pairwise import add_pair_force, coulomb_limit, separation
 from engine.laws.registry import law
 from engine.pairs import PairGroup
 
@@ -57,17 +56,7 @@ def hertzian_visco_elastic_friction_forces(pos, vel, rad, pi, pj, coef, a, mu, k
         fsx = hist[q, 0] + (sx - sn * dx)
         fsy = hist[q, 1] + (sy - sn * dy)
         fsz = hist[q, 2] + (sz - sn * dz)
-        fs = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
-        slipping = fs > mu * fn
-        if slipping:
-            c = mu * fn / fs
-            fsx *= c
-            fsy *= c
-            fsz *= c
-        hist[q, 0] = fsx
-        hist[q, 1] = fsy
-        hist[q, 2] = fsz
-        hist[q, 3] = 1.0 if slipping else 0.0
+        fsx, fsy, fsz = coulomb_limit(hist, q, fsx, fsy, fsz, mu * fn)
         f = fn / d
         add_pair_force(force, i, j, f * dx + fsx, f * dy + fsy, f * dz + fsz)
 

@@ -7,6 +7,7 @@ Both are small numba functions that LLVM inlines into the kernels that call them
 """
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from engine.neighbours import min_image
@@ -30,3 +31,21 @@ def add_pair_force(force, i, j, fx, fy, fz):
     force[j, 0] -= fx
     force[j, 1] -= fy
     force[j, 2] -= fz
+
+
+@njit(cache=True, error_model="numpy")
+def coulomb_limit(hist, q, fsx, fsy, fsz, limit):
+    """Caps the shear force F_s at |F_s| <= limit (sliding), keeps it in hist[q, 0:3] with the
+    slipping flag in hist[q, 3], and returns the capped F_s (the Hertz friction laws)."""
+    fs = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
+    slipping = fs > limit
+    if slipping:
+        c = limit / fs
+        fsx *= c
+        fsy *= c
+        fsz *= c
+    hist[q, 0] = fsx
+    hist[q, 1] = fsy
+    hist[q, 2] = fsz
+    hist[q, 3] = 1.0 if slipping else 0.0
+    return fsx, fsy, fsz

@@ -34,9 +34,9 @@ from numba import njit
 from engine.laws.base import (
     Context,
     check_bool,
-    check_finite,
     check_name,
     check_nonneg,
+    check_poisson,
     check_positive,
 )
 from engine.laws.pairwise import add_pair_force, separation
@@ -150,11 +150,8 @@ class FrictionPrms:
         check_name(who, self.name)
         object.__setattr__(self, "youngsModulus",
                            check_positive(who, "youngsModulus", self.youngsModulus))
-        nu = check_finite(who, "poissonsRatio", self.poissonsRatio)
-        if not -1.0 < nu < 0.5:
-            raise ValueError(f"{who}: poissonsRatio must be in (-1, 0.5), "
-                             f"got {self.poissonsRatio!r}")
-        object.__setattr__(self, "poissonsRatio", float(nu))
+        object.__setattr__(self, "poissonsRatio",
+                           check_poisson(who, "poissonsRatio", self.poissonsRatio))
         object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
         object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
         _check_flags(who, self)
