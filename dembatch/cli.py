@@ -166,6 +166,7 @@ def _specs(exp) -> list[dict]:
         out.append({"experiment": exp.name, "experiment_dir": str(exp.directory),
                     "scenario": exp.scenario, "params": params, "varied": varied,
                     "hash": param_hash(exp.scenario, params), "run": run,
+                    "record": list(exp.record),
                     "dembatch_version": __version__, "git_commit": commit,
                     "created": time.strftime("%Y-%m-%dT%H:%M:%S%z")})
     return out
@@ -225,6 +226,13 @@ def submit(experiment_dir, scheduler, pretend, max_parallel, root):
     click.echo(f"{exp.name}: {len(exp.points)} points; new jobs: "
                f"{', '.join(j.id for j in created) or 'none'}; already there: "
                f"{len(existing)} (jobs root {r})")
+    for j in existing:
+        if j.spec.get("record", []) != exp.record:
+            if j.set_record(exp.record):
+                click.echo(f"{j.id}: [record] entries updated (it has not started)")
+            else:
+                click.echo(f"{j.id}: keeps the [record] entries it started with (a started "
+                           f"job records what it started with)")
     todo = [j for j in created + existing if j.effective_status() in ("pending", "interrupted")]
     for j in todo:
         (j.path / "cancel").unlink(missing_ok=True)
@@ -444,8 +452,15 @@ def _is_experiment_path(target: str) -> bool:
 @main.command()
 @click.argument("targets", nargs=-1)
 @_analysis_options
+@click.option("--plot", "plots", multiple=True, metavar="NAME[:COLUMN]",
+              help="Also plot series NAME of series.h5 (a scenario's own or a [record] entry; "
+                   "COLUMN: only that column, 0-based), one line per job, as "
+                   "series_NAME_vs_AGAINST.png. Repeatable.")
+@click.option("--against", type=click.Choice(["time", "step", "strain"]), default="time",
+              show_default=True, help="The x axis of --plot: time (step x time.dt), step, or "
+                                      "the scenario's strain (ucs axial, shearcell shear).")
 @ROOT_OPTION
-def analyse(targets, root, **options):
+def analyse(targets, root, plots, against, **options):
     """Per-job metrics and per-experiment summaries of done jobs: results.csv, summary.csv,
     summary.md, analysis.json and PNG plots in <root>/analysis/<experiment>/.
 
@@ -456,11 +471,16 @@ def analyse(targets, root, **options):
     """
     from dembatch.analysis import analyse as run_analysis
     from dembatch.analysis import summary_table
+    from dembatch.analysis.recorded import parse_plot, plot_recorded
     from dembatch.analysis.registry import ANALYSES, parse_text, settings_by_flag
     from dembatch.experiment import ExperimentError, load_analysis_table
     from jobs.jobdir import ID_RE, JobRoot
 
     flags = {"--" + k[4:].replace("_", "-"): v for k, v in options.items() if v is not None}
+    try:
+        wanted = [parse_plot(p) for p in plots]
+    except ValueError as exc:
+        _fail(str(exc), 2)
     r = _root(root)
     jobs = JobRoot(r).jobs()
     if not jobs:
@@ -521,12 +541,21 @@ def analyse(targets, root, **options):
             _fail(f"{label}: no analysis for scenario {scenario!r} (only "
                   f"{', '.join(ANALYSES)})", 2)
         try:
-            outs.append(run_analysis(r, settings_source="command line", **kw))
+            out = run_analysis(r, settings_source="command line", **kw)
+            if "job_ids" in kw:
+                mine = [by_id[i] for i in kw["job_ids"] if i in by_id]
+            else:
+                mine = [j for j in jobs if j.spec.get("experiment") == kw["experiment"]]
+            figures = [plot_recorded(mine, name, col, against, out, label)
+                       for name, col in wanted]
         except (ValueError, FileNotFoundError) as exc:
             _fail(f"{label}: {exc}" if "job_ids" in kw else str(exc), 2)
-    for out in outs:
+        outs.append((out, figures))
+    for out, figures in outs:
         click.echo(f"== {out}")
         click.echo(summary_table(out))
+        for f in figures:
+            click.echo(f"plot: {f}")
 
 
 if __name__ == "__main__":

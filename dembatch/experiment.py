@@ -37,6 +37,17 @@ settings. Example
     [analysis]                # how `dembatch analyse` reads the runs; never part of a job
     window = [0.1, 0.5]       # ucs: Young's modulus fitted where stress is in [lo, hi] x UCS
 
+    [record.top_force]        # a series of series.h5 more (engine/record.py); not part of a
+    field = "Force"           # job's identity
+    walls = ["top_wall"]
+    every = 100               # default: time.save_every
+
+A scenario's replaceable laws (its ``LAWS``: engine/scenarios/laws.py) take
+``"<role>.law" = "<ESyS name>"`` and the law's ESyS parameters as ``"<role>.<name>"`` in
+[parameters] or [sweep]; a ``[record]`` entry names an ESyS field (with ``group`` for an
+interaction field, ``walls`` for a wall field) and is checked against the scenario's
+``WALLS``, ``GROUPS`` and own ``SERIES`` names.
+
 That gives 4 points: (cohesion 50, seed 1), (50, 2), (100, 1), (100, 2) — sweep keys in file
 order, the product in ``itertools.product`` order, ``seeds`` / ``replicates`` always last.
 
@@ -86,19 +97,30 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from dembatch.analysis.registry import ANALYSES, format_value
-from engine.scenarios import SCENARIOS, resolve
+from engine.scenarios import SCENARIOS, law_slot, resolve
 from jobs.jobdir import LEGACY_ANALYSIS_PREFIX, param_hash
 
 __all__ = ["AnalysisTable", "Experiment", "ExperimentError", "load_analysis_table",
            "load_experiment", "param_hash", "parse_slurm_time"]
 
 FILENAME = "experiment.toml"
-TABLES = ("experiment", "parameters", "sweep", "run", "analysis")
+TABLES = ("experiment", "parameters", "sweep", "run", "analysis", "record")
 EXPERIMENT_KEYS = ("name", "scenario", "description")
 RUN_KEYS = ("ranks", "mpi_dims", "checkpoint_every", "max_parallel", "slurm")
 SLURM_KEYS = ("time", "partition", "account", "signal_seconds", "array_limit", "mpi")
 SEED = "packing.seed"
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+class _LawKey:
+    """A key of a replaceable law (engine/scenarios/laws.py) seen as a parameter."""
+
+    def __init__(self, slot):
+        self.slot = slot
+        self.default = None
+
+    def check(self, name, value):
+        return self.slot.check_value(name, value)
 
 
 class ExperimentError(ValueError):
@@ -132,6 +154,7 @@ class Experiment:
     description: str = ""
     path: Path | None = field(default=None, compare=False)  # the experiment.toml
     analysis: dict = field(default_factory=dict)  # the [analysis] settings given (validated)
+    record: list = field(default_factory=list)  # the [record] entries (engine/record.py)
 
     def run_settings(self, index: int) -> dict:
         """``run`` for point ``index`` with checkpoint_every always an int."""
@@ -262,9 +285,13 @@ class _Loader:
         return out
 
     def param(self, schema: dict, section: str, name: str, extra=()):
-        """The Param of ``name`` or an error suggesting the closest name."""
+        """The Param of ``name`` (or the LawSlot of a replaceable law's key) or an error
+        suggesting the closest name."""
         if name in schema:
             return schema[name]
+        slot = law_slot(self.scenario, name)
+        if slot is not None:
+            return _LawKey(slot)
         group = [k for k in schema if k.startswith(name + ".")]
         if group:
             hint = f"; it is a group, its parameters are {', '.join(group)}"
@@ -372,9 +399,39 @@ class _Loader:
         points, varied = self.points(scenario, overrides, sweep)
         run = self.run(self.table(data, "run"), points)
         analysis = self.analysis(self.table(data, "analysis"), scenario)
+        record = self.record(self.table(data, "record"), scenario)
         return Experiment(name=name, directory=directory, scenario=scenario,
                           overrides=overrides, sweep=sweep, points=points, varied=varied,
-                          run=run, description=description, analysis=analysis)
+                          run=run, description=description, analysis=analysis,
+                          record=record)
+
+    # -------------------------------------------------------------- what is recorded
+    def record(self, table: dict, scenario: str) -> list[dict]:
+        """The ``[record]`` table: one sub-table per series (engine/record.py)."""
+        from engine.record import check_record
+        mod = SCENARIOS[scenario]
+        out = []
+        for name, entry in table.items():
+            key = f"record.{name}"
+            if not isinstance(entry, dict):
+                self.fail(key, "must be a table naming a field, e.g. [record.kinetic] with "
+                               "field = \"e_kin\"")
+            if name in mod.SERIES:
+                self.fail(key, f"the scenario records a series {name!r} itself; choose "
+                               "another name")
+            try:
+                rec = check_record({"name": name, **entry})
+            except ValueError as exc:
+                self.fail(key, str(exc))
+            for w in rec.walls:
+                if w not in mod.WALLS:
+                    self.fail(f"{key}.walls", f"scenario {scenario!r} has no wall {w!r} "
+                                              f"(walls: {', '.join(mod.WALLS)})")
+            if rec.group is not None and rec.group not in mod.GROUPS:
+                self.fail(f"{key}.group", f"scenario {scenario!r} has no interaction group "
+                                          f"{rec.group!r} (groups: {', '.join(mod.GROUPS)})")
+            out.append(rec.as_dict())
+        return out
 
     def sweep(self, table: dict, schema: dict, overrides: dict) -> dict[str, list]:
         seeds = {k: table[k] for k in ("seeds", "replicates") if k in table}
@@ -416,7 +473,8 @@ class _Loader:
         if not isinstance(values, list) or not values:
             got = "an empty list" if values == [] else _describe(values)
             self.fail(f"sweep.{key}", f"must be a non-empty list of values "
-                                      f"(e.g. [{schema[name].default!r}]), got {got}")
+                                      f"(e.g. [{self.param(schema, 'sweep', name).default!r}]), "
+                                      f"got {got}")
         out = []
         for i, v in enumerate(values):
             c = self.check(schema, "sweep", name, v, where=f" (item {i + 1} of the list)",

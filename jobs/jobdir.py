@@ -94,6 +94,23 @@ class JobDir:
                     f"or change the experiment and submit it, which makes a new job")
         return None
 
+    def set_record(self, record: list) -> bool:
+        """Give a job that has not started yet other ``[record]`` entries (they are not part
+        of its identity); False, changing nothing, once it has started (it records what it
+        started with) or while a runner holds it."""
+        if not self.try_lock():
+            return False
+        try:
+            state = self.read_state()
+            if state.get("status") != "pending" or state.get("attempts") or self.checkpoints():
+                return False
+            spec = dict(self.spec, record=list(record))
+            write_json_atomic(self.path / "spec.json", spec)
+            self._spec = spec
+            return True
+        finally:
+            self.unlock()
+
     def read_state(self) -> dict:
         try:
             return json.loads((self.path / "state.json").read_text())

@@ -24,6 +24,7 @@ import traceback
 from engine.checkpoint import CheckpointError, load_checkpoint, load_newest_valid, save_checkpoint
 from engine.parallel import make_parallel, world
 from engine.parallel.comm import Team
+from engine.record import add_records
 from engine.scenarios import SCENARIOS
 from engine.series import SeriesFile, attach
 from jobs.jobdir import JobDir
@@ -158,6 +159,9 @@ def _load_or_build(job, spec, team):
         sim = scenario.build(spec["params"])
         if team.root:
             job.log("built the scenario from its parameters")
+    # the experiment's [record] entries (a checkpoint has them already)
+    add_records(sim, spec.get("record") or [], int(spec["params"]["time.steps"]),
+                int(spec["params"].get("time.save_every", 1)))
     if team.size > 1:
         sim = make_parallel(sim, team.comm, spec["run"].get("mpi_dims"))
         if team.root:

@@ -19,6 +19,9 @@ rest of the package needs:
 - ``curve_file`` and ``plot_curves(rows, path, experiment)``: the curve figure
 - ``extra(rows, varied, out_dir, experiment) -> lines`` (optional): further outputs (the
   hopper's Beverloo fit) and the lines they add to summary.md
+- ``strain(series, params) -> (steps, strain)`` and ``strain_label`` (optional): the
+  scenario's strain at the saved steps, the x axis of ``dembatch analyse --plot NAME
+  --against strain`` (dembatch/analysis/recorded.py)
 
 Settings never enter a job's identity: they come from ``dembatch analyse``'s options, the
 experiment's ``[analysis]`` table, or (jobs made by older versions) the job's parameters
@@ -165,6 +168,8 @@ class Analysis:
     plot_curves: Callable[[list[dict], Path, str], None]
     settings: tuple[Setting, ...] = ()
     extra: Callable[[list[dict], list[str], Path, str], list[str]] | None = None
+    strain: Callable[[Mapping, Mapping], tuple] | None = None
+    strain_label: str = "strain"
 
     def __post_init__(self):
         for what, names in (("summary", self.summary), ("plotted", self.plotted)):

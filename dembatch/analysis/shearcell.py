@@ -210,6 +210,10 @@ def _plot_mu(rows: list[dict], path: Path, experiment: str) -> None:
     save_png(fig, path)
 
 
+def _steps_strain(curve: dict):
+    return curve["steps"], curve["shear_strain"]
+
+
 ANALYSIS = register(Analysis(
     scenario="shearcell",
     columns=("mu_mean", "mu_sd", "dilation", "shear_strain_end", "mu_points"),
@@ -231,4 +235,6 @@ ANALYSIS = register(Analysis(
         "the window"),
     curve_file="mu_t.png",
     plot_curves=_plot_mu,
+    strain=lambda series, params: _steps_strain(shear_curve(series, params)),
+    strain_label="shear strain (bottom wall displacement / cell height)",
 ))

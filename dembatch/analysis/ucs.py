@@ -189,6 +189,10 @@ def _plot_curves(rows: list[dict], path: Path, experiment: str) -> None:
     save_png(fig, path)
 
 
+def _steps_strain(strain, stress, steps):
+    return steps, strain
+
+
 METRICS = ("ucs", "youngs_modulus", "strain_at_peak", "bonds_broken_at_peak", "bonds_broken_end")
 
 ANALYSIS = register(Analysis(
@@ -209,4 +213,6 @@ ANALYSIS = register(Analysis(
     method=_method,
     curve_file="stress_strain.png",
     plot_curves=_plot_curves,
+    strain=lambda series, params: _steps_strain(*ucs_curve(series, params)),
+    strain_label="axial strain (eq. 3.4)",
 ))

@@ -25,6 +25,7 @@ from engine.geometry import random_box_pack
 from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
 from engine.mesh import TriMesh, add_mesh
 from engine.savers import Saver, Schedule
+from engine.scenarios.laws import LawSlot
 from engine.scenarios.schema import Param
 
 SCHEMA = {
@@ -51,6 +52,14 @@ SCHEMA = {
     "symmetry": Param(4, int, 1, 4, "the model is 1/symmetry of the hopper (analysis scales "
                                     "the discharge rate by it)"),
 }
+
+#: laws users may replace by ESyS name (engine/scenarios/laws.py)
+LAWS = {"friction": LawSlot("friction", "pair", "NRotFrictionPrms", group="friction")}
+
+#: the walls and interaction groups build() makes (a [record] entry may name them)
+WALLS = ("left_wall", "right_wall", "back_wall", "front_wall")
+GROUPS = ("left_wall_repell", "right_wall_repell", "back_wall_repell", "front_wall_repell",
+          "friction", "floorWall_repell", "gravity", "viscosity")
 
 SERIES = {"discharge": "number, mass of particles below the floor (removed ones included)"}
 
@@ -94,8 +103,9 @@ def build(p: dict) -> Simulation:
                        ("front_wall", (0, 0, w / 2), (0, 0, -1))):
         sim.add_wall(name, o, n)
         sim.add_interaction(NRotElasticWallPrms(name + "_repell", name, p["walls.normal_k"]))
-    sim.add_interaction(NRotFrictionPrms("friction", p["friction.normal_k"],
-                                         p["friction.dynamic_mu"], p["friction.shear_k"], True))
+    sim.add_interaction(LAWS["friction"].make(p, lambda: NRotFrictionPrms(
+        "friction", p["friction.normal_k"], p["friction.dynamic_mu"], p["friction.shear_k"],
+        True)))
     sim.add_interaction(NRotElasticTriMeshPrms("floorWall_repell", "floor",
                                                p["walls.normal_k"]))
     sim.add_interaction(GravityPrms("gravity", (0.0, -p["gravity"], 0.0)))

@@ -23,6 +23,7 @@ from engine import (
 )
 from engine.geometry import random_box_pack
 from engine.savers import Saver, Schedule
+from engine.scenarios.laws import LawSlot
 from engine.scenarios.schema import Param
 
 SCHEMA = {
@@ -51,6 +52,13 @@ SCHEMA = {
     "neighbours.grid_spacing": Param(2.5, float, 0, None, "gridSpacing", True),
     "neighbours.verlet_dist": Param(0.5, float, 0, None, "verletDist", True),
 }
+
+#: laws users may replace by ESyS name (engine/scenarios/laws.py)
+LAWS = {"friction": LawSlot("friction", "pair", "NRotFrictionPrms", group="pp_friction")}
+
+#: the walls and interaction groups build() makes (a [record] entry may name them)
+WALLS = ("bottom_wall", "top_wall")
+GROUPS = ("pp_friction", "bwall_bonds", "twall_bonds", "damping")
 
 SERIES = {
     "wall_position": "bottom x y z, top x y z",
@@ -86,8 +94,9 @@ def build(p: dict) -> Simulation:
         sim.set_density(t, -1, p["particles.density"])
     sim.add_wall("bottom_wall", (0, 0, 0), (0, 1, 0))
     sim.add_wall("top_wall", (0, h, 0), (0, -1, 0))
-    sim.add_interaction(NRotFrictionPrms("pp_friction", p["friction.normal_k"],
-                                         p["friction.dynamic_mu"], p["friction.shear_k"], True))
+    sim.add_interaction(LAWS["friction"].make(p, lambda: NRotFrictionPrms(
+        "pp_friction", p["friction.normal_k"], p["friction.dynamic_mu"], p["friction.shear_k"],
+        True)))
     sim.add_interaction(NRotBondedWallPrms("bwall_bonds", "bottom_wall", p["walls.bond_k"], 2))
     sim.add_interaction(NRotBondedWallPrms("twall_bonds", "top_wall", p["walls.bond_k"], 3))
     sim.add_interaction(LinDampingPrms("damping", p["damping.viscosity"],

@@ -22,6 +22,7 @@ from engine import (
 from engine.geometry import find_connections, random_box_pack
 from engine.laws.brittle_beam import BrittleBeamPrms
 from engine.savers import Saver, Schedule
+from engine.scenarios.laws import LawSlot
 from engine.scenarios.schema import Param
 
 SCHEMA = {
@@ -53,6 +54,18 @@ SCHEMA = {
     "neighbours.grid_spacing": Param(5.0, float, 0, None, "gridSpacing", True),
     "neighbours.verlet_dist": Param(0.08, float, 0, None, "verletDist", True),
 }
+
+#: laws users may replace by ESyS name (engine/scenarios/laws.py); a bond law gets tag 1 (the
+#: connections of the packing)
+LAWS = {"bond": LawSlot("bond", "bond", "BrittleBeamPrms", group="pp_bonds", fixed={"tag": 1},
+                        rotational=True),
+        "friction": LawSlot("friction", "pair", "FrictionPrms", group="friction",
+                            rotational=True)}
+
+#: the walls and interaction groups build() makes (a [record] entry may name them)
+WALLS = ("bottom_wall", "top_wall")
+GROUPS = ("pp_bonds", "friction", "bottom_wall_repel", "top_wall_repel", "damping1",
+          "damping2")
 
 #: series recorded (name: columns)
 SERIES = {
@@ -111,12 +124,12 @@ def _load_sample(sim: Simulation, p: dict) -> None:
     h = p["sample.height"]
     sim.add_wall("bottom_wall", (0, 0, 0), (0, 1, 0))
     sim.add_wall("top_wall", (0, h, 0), (0, -1, 0))
-    sim.add_interaction(BrittleBeamPrms("pp_bonds", p["bond.youngs_modulus"],
-                                        p["bond.poissons_ratio"], p["bond.cohesion"],
-                                        p["bond.tan_angle"], 1))
-    sim.add_interaction(FrictionPrms("friction", p["friction.youngs_modulus"],
-                                     p["friction.poissons_ratio"], p["friction.dynamic_mu"],
-                                     p["friction.static_mu"]))
+    sim.add_interaction(LAWS["bond"].make(p, lambda: BrittleBeamPrms(
+        "pp_bonds", p["bond.youngs_modulus"], p["bond.poissons_ratio"], p["bond.cohesion"],
+        p["bond.tan_angle"], 1)))
+    sim.add_interaction(LAWS["friction"].make(p, lambda: FrictionPrms(
+        "friction", p["friction.youngs_modulus"], p["friction.poissons_ratio"],
+        p["friction.dynamic_mu"], p["friction.static_mu"])))
     sim.create_exclusion("pp_bonds", "friction")
     sim.add_interaction(NRotElasticWallPrms("bottom_wall_repel", "bottom_wall",
                                             p["walls.normal_k"]))
