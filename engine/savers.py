@@ -2,14 +2,37 @@
 timeStepIncr). A saver pairs a quantity (a function of the simulation returning a float or a
 1-D array) with a sink that stores it (ESyS ASCII files in engine.compat, HDF5 series later).
 
-Quantities (ESyS field names):
-  particle scalars  e_kin (= e_kin_linear + e_kin_rot), e_kin_linear = sum 1/2 m v^2,
-                    e_kin_rot = sum 1/2 I w^2 (RotSphere)
-  interaction       count (bonds in a bond group; interactions in an elastic group, touching
-                    pairs in a frictional one),
-  scalars           potential_energy (bond groups: the law's; pair groups: 1/2 k_eff overlap^2
-                    for the elastic part)
-  wall vectors      Position (origin), Force (force on the particles), 3 values per wall
+A quantity is named by a spec dict; ``make_quantity(spec)`` gives the function sim -> value and
+``quantity_width(sim, spec)`` the number of floats it returns (at that moment: a per-particle
+field changes width when particles leave the domain). On several MPI ranks every rank must
+evaluate a quantity (they are collective); the values are the same on every rank. Kinds:
+
+  {"kind": "particle_scalar", "field": f, "reduce": "sum" | "max" | "none",
+   "tag": t, "mask": m}
+        a particle scalar field of engine/fields.py (id, tag, radius, v_abs, e_kin,
+        e_kin_linear, e_kin_rot) over the particles inside the domain [whose tag matches:
+        (tag & m) == (t & m); "mask" defaults to -1, all bits]. "reduce" (default "sum"):
+        "sum" a float, "max" the largest value, "none" one float per particle in id order.
+        (Untagged sums of e_kin, e_kin_linear, e_kin_rot are ``kinetic_energy``: e_kin_rot of
+        NRotSphere particles is 0 there, while tagged ones follow ESyS's per-type tables.)
+  {"kind": "particle_vector", "field": f, "reduce": ..., "tag": t, "mask": m}
+        a particle vector field (displacement, position, force, velocity, ang_velocity):
+        "sum" 3 floats, "max" the vector of largest norm, "none" 3 floats per particle
+        (x, y, z of each particle in id order).
+  {"kind": "triangle_scalar" | "triangle_vector", "mesh": name, "field": f}
+        per triangle of a mesh in triangle-id order: "pressure" (1 float each), "force"
+        (3 floats each); see engine/fields.py for ESyS's pressure formula.
+  {"kind": "interaction_scalar", "group": name, "field": f}
+        count (bonds in a bond group; interactions in an elastic group, touching pairs in a
+        frictional one), potential_energy (bond groups: the law's)
+  {"kind": "wall_vector", "walls": [names], "field": "Position" | "Force"}
+        the origin or the force on the particles, 3 floats per wall
+  {"kind": "discharge", "y": level}
+        (number, mass) of particles below y = level plus those removed from the domain
+
+Scalar sums (ESyS SUM of e_kin):
+  e_kin (= e_kin_linear + e_kin_rot), e_kin_linear = sum 1/2 m v^2,
+  e_kin_rot = sum 1/2 I w^2 (RotSphere)
 """
 from __future__ import annotations
 
@@ -19,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from engine import fields
 from engine.laws import law_of
 from engine.neighbours import min_image_rows
 from engine.pairs import prms_of
@@ -138,16 +162,41 @@ def wall_vector(sim, walls: list[str], field: str) -> np.ndarray:
     return np.concatenate(out)
 
 
-def make_quantity(spec: dict):
-    """The function sim -> value for a saver spec: {"kind": "particle_scalar", "field": ...},
-    {"kind": "interaction_scalar", "group": name, "field": ...} or
-    {"kind": "wall_vector", "walls": [names], "field": "Position" | "Force"}."""
-    kind, field = spec.get("kind"), spec.get("field")
-    if kind == "particle_scalar":
-        if field not in PARTICLE_SCALARS:
-            raise ValueError(f"particle scalar field must be one of "
-                             f"{', '.join(PARTICLE_SCALARS)}, got {field!r}")
+REDUCTIONS = ("sum", "max", "none")
+
+
+def _particle_quantity(spec: dict, vector: bool):
+    field = spec.get("field")
+    how = spec.get("reduce", "sum")
+    tag, mask = spec.get("tag"), spec.get("mask")
+    if how not in REDUCTIONS:
+        raise ValueError(f"{spec['kind']} reduce must be one of {', '.join(REDUCTIONS)}, "
+                         f"got {how!r}")
+    table = fields.VECTOR_FIELDS if vector else fields.SCALAR_FIELDS
+    if field not in table:
+        msg = fields.field_error(field, vector, "RotSphere", spec["kind"])
+        raise ValueError(msg)
+    if not vector and how == "sum" and tag is None and field in PARTICLE_SCALARS:
         return PARTICLE_SCALARS[field]
+    if how == "sum":
+        return lambda sim: fields.particle_sum(sim, field, tag, mask)
+    if how == "max":
+        return lambda sim: fields.particle_max(sim, field, tag, mask)
+    return lambda sim: fields.particle_field(sim, field, tag, mask).values.ravel()
+
+
+def make_quantity(spec: dict):
+    """The function sim -> value of a saver spec (the kinds are in the module docstring)."""
+    kind, field = spec.get("kind"), spec.get("field")
+    if kind in ("particle_scalar", "particle_vector"):
+        return _particle_quantity(spec, kind == "particle_vector")
+    if kind in ("triangle_scalar", "triangle_vector"):
+        valid = (fields.TRIANGLE_SCALAR_FIELDS if kind == "triangle_scalar"
+                 else fields.TRIANGLE_VECTOR_FIELDS)
+        if field not in valid:
+            raise ValueError(f"{kind} field must be one of {', '.join(valid)}, got {field!r}")
+        mesh = spec["mesh"]
+        return lambda sim: fields.triangle_field(sim, mesh, field)[1].ravel()
     if kind == "interaction_scalar":
         if field not in INTERACTION_SCALARS:
             raise ValueError(f"interaction scalar field must be one of "
@@ -160,7 +209,9 @@ def make_quantity(spec: dict):
     if kind == "discharge":
         level = float(spec["y"])
         return lambda sim: discharge(sim, level)
-    raise ValueError(f"unknown saver kind {kind!r}")
+    raise ValueError(f"unknown saver kind {kind!r} (kinds: particle_scalar, particle_vector, "
+                     f"triangle_scalar, triangle_vector, interaction_scalar, wall_vector, "
+                     f"discharge)")
 
 
 def discharge(sim, level: float) -> np.ndarray:
@@ -172,9 +223,20 @@ def discharge(sim, level: float) -> np.ndarray:
 
 
 def quantity_width(sim, spec: dict) -> int:
-    if spec["kind"] == "wall_vector":
+    """How many floats the quantity of ``spec`` returns now (collective on ranks for
+    per-particle fields)."""
+    kind = spec["kind"]
+    if kind == "wall_vector":
         return 3 * len(spec["walls"])
-    return 2 if spec["kind"] == "discharge" else 1
+    if kind in ("particle_scalar", "particle_vector"):
+        k = 3 if kind == "particle_vector" else 1
+        if spec.get("reduce", "sum") != "none":
+            return k
+        return k * fields.count_selected(sim, spec.get("tag"), spec.get("mask"))
+    if kind in ("triangle_scalar", "triangle_vector"):
+        k = 3 if kind == "triangle_vector" else 1
+        return k * fields.mesh_of(sim, spec["mesh"]).n_triangles
+    return 2 if kind == "discharge" else 1
 
 
 class Saver:

@@ -27,8 +27,16 @@ import numpy as np
 from engine.compat import StubMethod, UnsupportedEsysCall, stub, unsupported, unsupported_name
 from engine.compat.fieldsavers import (
     FIELD_SAVER_PRMS,
+    TRIANGLE_SAVER_PRMS,
+    TRIGGERED_SAVER_PRMS,
     InteractionScalarFieldSaverPrms,
+    MaxTriggerPrms,
     ParticleScalarFieldSaverPrms,
+    ParticleVectorFieldSaverPrms,
+    TaggedParticleScalarFieldSaverPrms,
+    TaggedParticleVectorFieldSaverPrms,
+    TriangleScalarFieldSaverPrms,
+    TriangleVectorFieldSaverPrms,
     WallVectorFieldSaverPrms,
 )
 from engine.compat.names import in_section
@@ -527,7 +535,9 @@ class WallFieldSaverPrms(FieldSaverPrms):
     _fields = ("wallName",) + FieldSaverPrms._fields
 
 
-ParticleFieldSaverPrms.register(ParticleScalarFieldSaverPrms)
+for _cls in (ParticleScalarFieldSaverPrms, ParticleVectorFieldSaverPrms,
+             TaggedParticleScalarFieldSaverPrms, TaggedParticleVectorFieldSaverPrms):
+    ParticleFieldSaverPrms.register(_cls)
 InteractionFieldSaverPrms.register(InteractionScalarFieldSaverPrms)
 WallFieldSaverPrms.register(WallVectorFieldSaverPrms)
 
@@ -1416,20 +1426,40 @@ class LsmMpi:
         self._particle_type = sim.particle_type
 
     def createFieldSaver(self, *args, prms=None):
-        """ESyS createFieldSaver(prms); ESyS's createFieldSaver(trigger, prms) with a
-        MaxTriggerPrms is part of the next issue."""
+        """ESyS createFieldSaver(prms), and createFieldSaver(MaxTriggerPrms(...), prms) for a
+        (Tagged)ParticleVectorFieldSaverPrms (a triggered saver, engine/compat/fieldsavers.py)."""
+        trigger = None
         if args and prms is None:
             if len(args) == 2:
-                raise unsupported_name("esys.lsm.MaxTriggerPrms")
-            if len(args) != 1:
+                trigger, prms = args
+            elif len(args) != 1:
                 raise ValueError(f"createFieldSaver takes prms, got {len(args)} arguments")
-            prms = args[0]
+            else:
+                prms = args[0]
+        elif len(args) == 1 and prms is not None:
+            trigger = args[0]
         elif args or prms is None:
             raise ValueError("createFieldSaver takes one argument, prms")
+        if trigger is not None:
+            if not isinstance(trigger, MaxTriggerPrms):
+                raise ValueError(f"createFieldSaver(trigger, prms) needs a MaxTriggerPrms, got "
+                                 f"{type(trigger).__name__}")
+            if not isinstance(prms, TRIGGERED_SAVER_PRMS):
+                raise ValueError(f"createFieldSaver(MaxTriggerPrms, prms) needs "
+                                 f"ParticleVectorFieldSaverPrms or "
+                                 f"TaggedParticleVectorFieldSaverPrms, got {type(prms).__name__}")
+            sim = self._engine()
+            sim.savers.append(prms.make_saver(sim, trigger))
+            return
+        if isinstance(prms, TRIANGLE_SAVER_PRMS):
+            how = "addVectorTriangleSaveField" if "Vector" in type(prms).__name__ else \
+                "addScalarTriangleSaveField"
+            raise ValueError(f"createFieldSaver does not take {type(prms).__name__} (as in "
+                             f"ESyS): use LsmMpi.{how}(prms)")
         if isinstance(prms, FieldSaverPrms) and not isinstance(prms, FIELD_SAVER_PRMS):
             raise ValueError(f"createFieldSaver needs a concrete field saver "
-                             f"(ParticleScalarFieldSaverPrms, InteractionScalarFieldSaverPrms, "
-                             f"WallVectorFieldSaverPrms), got {type(prms).__name__}")
+                             f"({', '.join(c.__name__ for c in FIELD_SAVER_PRMS)}), got "
+                             f"{type(prms).__name__}")
         if not isinstance(prms, FIELD_SAVER_PRMS):
             name = type(prms).__name__
             if f"esys.lsm.{name}" in in_section_lsm:
@@ -1437,6 +1467,20 @@ class LsmMpi:
             raise unsupported(f"createFieldSaver({name})")
         sim = self._engine()
         sim.savers.append(prms.make_saver(sim))
+
+    def _triangle_saver(self, prms, cls, who: str) -> None:
+        if not isinstance(prms, cls):
+            raise ValueError(f"{who} needs {cls.__name__}, got {type(prms).__name__}")
+        sim = self._engine()
+        sim.savers.append(prms.make_saver(sim))
+
+    def addScalarTriangleSaveField(self, prms):
+        """ESyS addScalarTriangleSaveField(TriangleScalarFieldSaverPrms(...)): "pressure"."""
+        self._triangle_saver(prms, TriangleScalarFieldSaverPrms, "addScalarTriangleSaveField")
+
+    def addVectorTriangleSaveField(self, prms):
+        """ESyS addVectorTriangleSaveField(TriangleVectorFieldSaverPrms(...)): "force"."""
+        self._triangle_saver(prms, TriangleVectorFieldSaverPrms, "addVectorTriangleSaveField")
 
     def runTimeStep(self):
         self._stepping().step_once()
@@ -1499,7 +1543,9 @@ UNSUPPORTED_NAMES = tuple(_unsupported)
 
 __all__ = [
     "LsmMpi", "NRotSphere", "RotSphere", "Runnable", "CheckPointPrms",
-    "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms",
+    "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms", "ParticleVectorFieldSaverPrms",
+    "TaggedParticleScalarFieldSaverPrms", "TaggedParticleVectorFieldSaverPrms",
+    "TriangleScalarFieldSaverPrms", "TriangleVectorFieldSaverPrms", "MaxTriggerPrms",
     "InteractionScalarFieldSaverPrms", "WallVectorFieldSaverPrms", "RestartCheckPointPrms",
     "InteractionPrms", "DampingPrms", "FieldSaverPrms", "ParticleFieldSaverPrms",
     "InteractionFieldSaverPrms", "WallFieldSaverPrms", "checkMpiDimensions", "checkParticleType",

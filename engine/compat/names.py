@@ -36,10 +36,7 @@ UNSUPPORTED: dict[str, str] = {
         "ParticleIdPairVector",
         # field savers and their trigger
         "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
-        "InteractionVectorFieldSaverPrms", "ParticleVectorFieldSaverPrms",
-        "TaggedInteractionScalarFieldSaverPrms", "TaggedParticleScalarFieldSaverPrms",
-        "TaggedParticleVectorFieldSaverPrms", "TriangleScalarFieldSaverPrms",
-        "TriangleVectorFieldSaverPrms", "MaxTriggerPrms",
+        "InteractionVectorFieldSaverPrms", "TaggedInteractionScalarFieldSaverPrms",
     )},
     "esys.lsm.RotSphereVi": _PARTICLE_TYPE,
     "esys.lsm.RotThermalSphere": _PARTICLE_TYPE,
@@ -61,7 +58,6 @@ UNSUPPORTED: dict[str, str] = {
 
     # ------------------------------------------------------------------ LsmMpi
     **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (
-        "addScalarTriangleSaveField", "addVectorTriangleSaveField",    # triangle field savers
         "createSphereBody", "getSphereBodyForce", "getSphereBodyPosition",
         "moveSphereBodyBy",                                            # sphere bodies
         "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
