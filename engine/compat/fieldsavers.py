@@ -305,6 +305,9 @@ class _TriggeredSink:
     """TriggeredVectorParticleFieldMaster: a ring buffer of frames and the on/off/tail states."""
 
     def __init__(self, trig: MaxTriggerPrms, base: str, fmt: str, field: str):
+        if _root():
+            print(f"MaxTrigger ( {formats.num(trig.on_value)},{formats.num(trig.off_value)})",
+                  flush=True)
         self.trig = trig
         self.base = base
         self.fmt = fmt

@@ -6,7 +6,8 @@ Measured on ESyS 2.3.5 (tests/data/esys_savers/) and read from its Fields/*Maste
 
 Numbers
   ``num(x)``   a double through a default C++ ostream: 6 significant digits, ``%g``
-               ("0.1", "1e-05", "-0", "1e+06"). Particle, triangle and interaction values.
+               ("0.1", "1e-05", "-0", "1e+06", "inf", "-nan"). Particle, triangle and
+               interaction values.
   ``sci10(x)`` ``%.10e``: wall fields (WallFieldMaster sets scientific, precision 10) and the
                interaction SUM/MAX.
   ``vec(v)``   a Vec3: its three components joined by one blank (no trailing blank).
@@ -39,6 +40,7 @@ saver's files, suffix ".dat" for RAW*, ".dx", ".pov")
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 
 import numpy as np
@@ -53,7 +55,10 @@ ALL_FORMATS = ("DX", "POV", "SILO", "SUM", "MAX", "RAW_SERIES", "RAW2", "RAW", "
 
 
 def num(x) -> str:
-    """A double as a default C++ ostream writes it (precision 6, %g)."""
+    """A double as a default C++ ostream writes it (precision 6, %g; a NaN with its sign bit
+    set, as x86's 0/0 gives, is "-nan" as glibc writes it)."""
+    if x != x:
+        return "-nan" if math.copysign(1.0, x) < 0 else "nan"
     return "%g" % x
 
 
