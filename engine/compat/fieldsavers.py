@@ -125,8 +125,30 @@ def _check_int(who: str, name: str, v) -> int:
     return int(v)
 
 
+class _Getters:
+    """ESyS's getters of a field saver record."""
+
+    def getFieldName(self):
+        return self.fieldName
+
+    def getFileName(self):
+        return self.fileName
+
+    def getFileFormat(self):
+        return self.fileFormat
+
+    def getBeginTimeStep(self):
+        return self.beginTimeStep
+
+    def getEndTimeStep(self):
+        return self.endTimeStep
+
+    def getTimeStepIncr(self):
+        return self.timeStepIncr
+
+
 @dataclass(frozen=True)
-class _SaverPrms:
+class _SaverPrms(_Getters):
     fieldName: str
     fileName: str
     fileFormat: str
@@ -248,12 +270,13 @@ class ParticleVectorFieldSaverPrms(_SaverPrms):
 
 
 @dataclass(frozen=True)
-class TaggedParticleScalarFieldSaverPrms(_SaverPrms):
+class TaggedParticleScalarFieldSaverPrms(ParticleScalarFieldSaverPrms):
     """ESyS TaggedParticleScalarFieldSaverPrms(fieldName, fileName, fileFormat, beginTimeStep,
-    endTimeStep, timeStepIncr, tag, mask): the particles with (tag & mask) == (t & mask)."""
+    endTimeStep, timeStepIncr, tag, mask): the particles with (tag & mask) == (t & mask)
+    (a ParticleScalarFieldSaverPrms, as in ESyS)."""
 
-    tag: int = 0
-    mask: int = -1
+    tag: int
+    mask: int
 
     def make_saver(self, sim) -> Saver:
         _check_field(self, sim, False)
@@ -261,12 +284,12 @@ class TaggedParticleScalarFieldSaverPrms(_SaverPrms):
 
 
 @dataclass(frozen=True)
-class TaggedParticleVectorFieldSaverPrms(_SaverPrms):
+class TaggedParticleVectorFieldSaverPrms(ParticleVectorFieldSaverPrms):
     """ESyS TaggedParticleVectorFieldSaverPrms(fieldName, fileName, fileFormat, beginTimeStep,
-    endTimeStep, timeStepIncr, tag, mask)."""
+    endTimeStep, timeStepIncr, tag, mask) (a ParticleVectorFieldSaverPrms, as in ESyS)."""
 
-    tag: int = 0
-    mask: int = -1
+    tag: int
+    mask: int
 
     def make_saver(self, sim, trigger=None) -> Saver:
         _check_field(self, sim, True)
@@ -389,7 +412,7 @@ class _TriggeredSink:
 
 # ---------------------------------------------------------------------------- triangles
 @dataclass(frozen=True)
-class _TriangleSaverPrms:
+class _TriangleSaverPrms(_Getters):
     meshName: str
     fieldName: str
     fileName: str
@@ -403,6 +426,9 @@ class _TriangleSaverPrms:
     _format = _SaverPrms._format
 
     _vector = False
+
+    def getMeshName(self):
+        return self.meshName
 
     def make_saver(self, sim) -> Saver:
         who = type(self).__name__
@@ -470,7 +496,7 @@ class InteractionScalarFieldSaverPrms:
 
 
 @dataclass(frozen=True)
-class WallVectorFieldSaverPrms:
+class WallVectorFieldSaverPrms(_Getters):
     """ESyS WallVectorFieldSaverPrms(wallName (a name or a list), fieldName, fileName,
     fileFormat, beginTimeStep, endTimeStep, timeStepIncr): Position or Force, RAW_SERIES
     (each wall's three components with %.10e, then two blanks)."""

@@ -538,6 +538,8 @@ class WallFieldSaverPrms(FieldSaverPrms):
 for _cls in (ParticleScalarFieldSaverPrms, ParticleVectorFieldSaverPrms,
              TaggedParticleScalarFieldSaverPrms, TaggedParticleVectorFieldSaverPrms):
     ParticleFieldSaverPrms.register(_cls)
+FieldSaverPrms.register(TriangleScalarFieldSaverPrms)
+FieldSaverPrms.register(TriangleVectorFieldSaverPrms)
 InteractionFieldSaverPrms.register(InteractionScalarFieldSaverPrms)
 WallFieldSaverPrms.register(WallVectorFieldSaverPrms)
 
