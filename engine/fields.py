@@ -153,17 +153,26 @@ def particle_field(sim, field: str, tag=None, mask=None) -> ParticleField:
     return ParticleField(a["id"], a["pos"], a["rad"], _values(field, a, sim.rotational))
 
 
+def sequential_sum(values: np.ndarray):
+    """Sum of the rows one after another from zero (ESyS's master loop over its id-ordered
+    map; numpy's own sum is pairwise and rounds differently)."""
+    if values.shape[0] == 0:
+        return np.zeros(values.shape[1:])
+    return np.cumsum(values, axis=0)[-1]
+
+
 def particle_sum(sim, field: str, tag=None, mask=None):
-    """Sum of the field over the inner particles [with matching tags]: a float or a (3,)
-    array. Per rank, then over the ranks (collective on ranks)."""
+    """Sum of the field over the inner particles [with matching tags]: a float, or a (3,)
+    array. Scalars as ESyS's workers sum them: per rank, then over the ranks; vectors as ESyS's
+    master does: gathered, then one after another in id order (collective on ranks)."""
     vector = _check(sim, field)
+    if vector:
+        return sequential_sum(particle_field(sim, field, tag, mask).values)
     p, n = sim.particles, sim.n_owned
     keep = sim.inner_mask()[:n] & _selected(p.tag[:n], tag, mask)
     a = {f: getattr(p, f)[:n][keep] for f in _NEEDS[field]}
     local = _values(field, a, sim.rotational)
-    total = local.sum(axis=0) if local.shape[0] else np.zeros(3 if vector else ())
-    total = sim.reduce_sum(np.asarray(total, dtype=np.float64))
-    return np.asarray(total, dtype=np.float64) if vector else float(total)
+    return float(sim.reduce_sum(float(sequential_sum(local))))
 
 
 def reduce_max(values: np.ndarray):

@@ -4,9 +4,10 @@ Each case of tests/data/esys_savers/ is an ESyS script run through the compat la
 it writes must equal, byte for byte, the one ESyS wrote (esys_files.txt.gz, recorded with
 tests/data/esys_savers/record.py), and no other file may appear. Byte equality is the test even
 where ESyS prints 6 significant digits (%g): the engine follows ESyS to round-off, so a value
-could only print differently if it sat within ~1e-16 of a rounding boundary, and none does in
-these cases (a failure here would show it and the file, and would call for a numeric
-comparison of that file). What the scripts print (the trigger messages) must match too.
+could only print differently if it sat within ~1e-16 of a rounding boundary. The one exception
+is a sum that cancels to round-off (a case's numeric.txt names such files and why): those are
+compared number by number, to 1e-9 of the file's largest magnitude. What the scripts print
+(the trigger messages) must match too.
 """
 from __future__ import annotations
 
@@ -37,14 +38,46 @@ def _bundle(case: str) -> dict[str, bytes]:
 
 
 def _written(d: Path) -> dict[str, bytes]:
-    return {f.name: f.read_bytes() for f in d.iterdir() if f.suffix not in (".msh", ".py")}
+    return {f.name: f.read_bytes() for f in d.iterdir()
+            if f.suffix not in (".msh", ".py") and f.name != "numeric.txt"}
+
+
+def _numeric(case: str) -> set[str]:
+    """The files of a case compared number by number (numeric.txt: name and reason a line)."""
+    f = DATA / case / "numeric.txt"
+    if not f.exists():
+        return set()
+    return {ln.split()[0] for ln in f.read_text().splitlines() if ln.strip() and ln[0] != "#"}
+
+
+def _close(ref: bytes, ours: bytes) -> bool:
+    """The same words, and numbers within 1e-9 of the file's largest magnitude."""
+    a, b = ref.decode().split("\n"), ours.decode().split("\n")
+    if len(a) != len(b):
+        return False
+    nums = []
+    for la, lb in zip(a, b):
+        ta, tb = la.split(" "), lb.split(" ")
+        if len(ta) != len(tb):
+            return False
+        for x, y in zip(ta, tb):
+            if x != y:
+                try:
+                    nums.append((float(x), float(y)))
+                except ValueError:
+                    return False
+    scale = max([abs(float(t)) for t in ref.decode().split() if t.lstrip("-")[:1].isdigit()],
+                default=0.0)
+    return all(abs(x - y) <= 1e-9 * scale for x, y in nums)
 
 
 def _same_files(ref: dict[str, bytes], ours: dict[str, bytes], case: str) -> None:
     assert sorted(ours) == sorted(ref), (
         f"{case}: missing {sorted(set(ref) - set(ours))}, extra {sorted(set(ours) - set(ref))}")
+    numeric = _numeric(case.split()[0])
     for name in sorted(ref):
-        assert ours[name] == ref[name], (
+        same = _close(ref[name], ours[name]) if name in numeric else ours[name] == ref[name]
+        assert same, (
             f"{case}/{name} differs from ESyS's:\n--- ESyS\n{ref[name][:600].decode()}\n"
             f"--- dembatch\n{ours[name][:600].decode()}")
 

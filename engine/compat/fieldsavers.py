@@ -364,7 +364,7 @@ class _TriggeredSink:
                 sink = self.sinks[self.name] = TextSink(self.name, lambda t: t)
             v = frame.values
             if fmt == "SUM":
-                text = formats.line(v.sum(axis=0) if v.shape[0] else np.zeros(3))
+                text = formats.line(fields.sequential_sum(v) if v.shape[0] else np.zeros(3))
             elif fmt == "MAX":
                 text = formats.line(fields.reduce_max(v))
             else:
