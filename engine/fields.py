@@ -25,6 +25,10 @@ Triangle fields (a mesh of readMesh / createTriMesh)
                  product where the area needs the cross product's norm (ESyS 2.3.5's formula,
                  kept; a right angle at v0 gives F.n / 0 = inf or nan).
 
+Recording per-particle values into a series (spec "reduce": "none", engine/savers.py) gives
+one column per selected particle (three for vectors): meant for small fixed sets, e.g. a tag;
+an HDF5 series (engine/series.py) has a fixed width and chunks of 4096 rows.
+
 Not provided: sigma_xx_2d, sigma_xy_2d, sigma_yy_2d and sigma_d (ESyS's per-particle stress
 sum -F (x) (c - x) over every force application point c; dembatch's laws do not report their
 application points). ``field_error`` says so in one line. (For the record, ESyS 2.3.5's sigma_d
