@@ -161,7 +161,7 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("ptype, line, message", BAD)
+@pytest.mark.parametrize("ptype, line, message", BAD, ids=range(len(BAD)))
 def test_bad_saver_is_one_line_error(ptype, line, message, tmp_path):
     script = tmp_path / "script.py"
     script.write_text(HEAD.format(ptype=ptype) + line + "\n")
