@@ -1201,14 +1201,15 @@ class LsmMpi:
         self.createInteractionGroup(prms)
 
     _TAGGED_PAIR = ("NRotElasticPrms", "RotElasticPrms", "NRotFrictionPrms", "FrictionPrms",
-                    "RotFrictionPrms")
+                    "RotFrictionPrms", "LinearDashpotPrms")
     _TAGS_IGNORED = ("NRotFrictionPrms", "RotElasticPrms")   # by ESyS 2.3.5 itself
 
     def createInteractionGroupTagged(self, prms, *args, **kwargs):
         """ESyS createInteractionGroupTagged(prms, tag1, mask1, tag2, mask2) for the pair laws
-        NRotElastic, Friction and RotFriction: the group takes only the pairs whose tags fit
-        (engine/pairs.py says how ESyS matches them); for NRotFriction and RotElastic ESyS
-        2.3.5 ignores the tags (its workers never read them) and so does dembatch, with a note;
+        NRotElastic, Friction, RotFriction and LinearDashpot: the group takes only the pairs
+        whose tags fit (engine/pairs.py says how ESyS matches them); for NRotFriction and
+        RotElastic ESyS 2.3.5 ignores the tags (its workers never read them) and so does
+        dembatch, with a note;
         createInteractionGroupTagged(NRotElasticWallPrms, tag, mask): the wall acts only on
         particles with (tag & mask) == (their tag & mask). Returns None."""
         name = type(prms).__name__
@@ -1220,7 +1221,7 @@ class LsmMpi:
             g.set_tag_filter(_int(tag, "tag"), _int(mask, "mask"))
             g.on_rebuild(sim, None)
             return None
-        if name == "LinearDashpotPrms" or name not in self._TAGGED_PAIR:
+        if name not in self._TAGGED_PAIR:
             if f"esys.lsm.{name}" in in_section_lsm:
                 raise unsupported_name(f"esys.lsm.{name}")
             raise ValueError(f"createInteractionGroupTagged takes {', '.join(self._TAGGED_PAIR)} "

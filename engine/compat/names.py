@@ -25,7 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
+        "CappedNRotBondPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
