@@ -146,6 +146,9 @@ class Simulation:
         if not isinstance(dt, (int, float)) or not dt > 0:
             raise ValueError(f"time step size dt must be > 0, got {dt!r}")
         self.dt = float(dt)
+        for g in self.all_groups():     # groups that keep their own time step (as ESyS's)
+            if hasattr(g, "set_dt"):
+                g.set_dt(self.dt)
 
     def add_particles(self, pos, rad, mass=None, ids=None, tags=None, vel=None, angvel=None,
                       inertia=None, quat=None, pos0=None) -> None:

@@ -30,7 +30,6 @@ UNSUPPORTED: dict[str, str] = {
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
-        "VWFrictionPrms",
         # interaction-group handles and their id-pair containers
         "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
         "ParticleIdPairVector",
