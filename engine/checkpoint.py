@@ -7,9 +7,9 @@ Simulation that continues bit for bit as the original would have. What is saved 
 docs/checkpoint-format.md): particles (every field), the Verlet list and its schedule
 (positions at the last rebuild), every interaction group with its parameters, per-pair
 histories keyed by particle ids, bonds with their constants and last forces, exclusions,
-walls, meshes (triangle and 2D line meshes), native loaders (WallLoader, ServoWallLoader) with
-their counters, saver specifications and schedules, step, time, dt and the initial particle
-extent (ESyS getInitMinMaxPt).
+walls, sphere bodies, meshes (triangle and 2D line meshes), native loaders (WallLoader,
+ServoWallLoader) with their counters, saver specifications and schedules, step, time, dt and
+the initial particle extent (ESyS getInitMinMaxPt).
 Python runnables (user callbacks) are not saved: the caller adds them again after loading.
 """
 from __future__ import annotations
@@ -83,6 +83,13 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
             g.attrs["name"] = name
             for a in ("origin", "origin0", "normal", "force", "velocity"):
                 g.create_dataset(a, data=getattr(w, a))
+        bg = f.create_group("sphere_bodies")
+        for k, (name, b) in enumerate(sim.sphere_bodies.items()):
+            g = bg.create_group(f"{k:03d}")
+            g.attrs["name"] = name
+            g.attrs["radius"] = b.radius
+            for a in ("centre", "centre0", "force"):
+                g.create_dataset(a, data=getattr(b, a))
         mg = f.create_group("meshes")
         for k, (name, m) in enumerate(sim.meshes.items()):
             g = mg.create_group(f"{k:03d}")
@@ -223,6 +230,11 @@ def _load(f, path, scenario):
         w = sim.add_wall(str(g.attrs["name"]), g["origin"][()], g["normal"][()])
         for a in ("origin", "origin0", "normal", "force", "velocity"):
             setattr(w, a, np.array(g[a][()], dtype=np.float64))
+    for k in sorted(f["sphere_bodies"]) if "sphere_bodies" in f else []:  # (before issue 14)
+        g = f["sphere_bodies"][k]
+        sb = sim.add_sphere_body(str(g.attrs["name"]), g["centre"][()], float(g.attrs["radius"]))
+        for a in ("centre", "centre0", "force"):
+            setattr(sb, a, np.array(g[a][()], dtype=np.float64))
     from engine.mesh import TriMesh, add_mesh
     for k in sorted(f["meshes"]):
         g = f["meshes"][k]

@@ -66,6 +66,8 @@ class Simulation:
                 grid_spacing = domain.length_x / np.floor(cells)
         self.neighbours = NeighbourList(grid_spacing, verlet_dist)
         self.walls: dict[str, object] = {}
+        #: ESyS createSphereBody: engine.walls.SphereBody by name
+        self.sphere_bodies: dict[str, object] = {}
         self.pair_groups: list[PairGroup] = []
         self.wall_groups: list = []
         self.bond_groups: list = []
@@ -234,6 +236,22 @@ class Simulation:
             raise ValueError(f"no wall named {name!r} (walls: {', '.join(self.walls) or 'none'})") \
                 from None
 
+    def add_sphere_body(self, name: str, centre, radius: float):
+        """ESyS createSphereBody(name, posn, radius); returns the SphereBody."""
+        from engine.walls import SphereBody
+        if name in self.sphere_bodies:
+            raise ValueError(f"a sphere body named {name!r} already exists")
+        b = SphereBody(name, centre, radius)
+        self.sphere_bodies[name] = b
+        return b
+
+    def sphere_body(self, name: str):
+        try:
+            return self.sphere_bodies[name]
+        except KeyError:
+            raise ValueError(f"no sphere body named {name!r} (sphere bodies: "
+                             f"{', '.join(self.sphere_bodies) or 'none'})") from None
+
     def groups_of(self, category: str) -> list:
         """The groups of one force-pass category ("wall", "body", "pair", "bond", "damping"),
         in the order they act."""
@@ -397,6 +415,8 @@ class Simulation:
             zero_rows(p.torque)
         for w in self.walls.values():     # every wall, also one whose group was removed
             w.force[:] = 0.0
+        for b in self.sphere_bodies.values():
+            b.force[:] = 0.0
         for g in self.wall_groups:
             g.apply(self)
         self._walls_done()

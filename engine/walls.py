@@ -35,3 +35,38 @@ class Wall:
 
     def __repr__(self) -> str:
         return f"Wall({self.name!r}, origin={self.origin.tolist()}, normal={self.normal.tolist()})"
+
+
+class SphereBody:
+    """A fixed spherical body that particles bounce off (ESyS createSphereBody(name, posn,
+    radius)): a ``centre`` and a ``radius``. Like a wall it is not integrated: it moves only by
+    moveSphereBodyBy; ``centre0`` is where it was created (ESyS's displacement origin) and
+    ``force`` the total force it exerted ON the particles in the last force pass (ESyS
+    getSphereBodyForce, the walls' sign)."""
+
+    def __init__(self, name: str, centre, radius: float):
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"sphere body name must be a non-empty string, got {name!r}")
+        c = np.asarray(centre, dtype=np.float64).reshape(-1)
+        if c.shape != (3,) or not np.all(np.isfinite(c)):
+            raise ValueError(f"sphere body {name!r}: posn must be 3 finite numbers, got "
+                             f"{centre!r}")
+        if isinstance(radius, bool) or not isinstance(radius, (int, float)) \
+                or not np.isfinite(radius) or not radius > 0:
+            raise ValueError(f"sphere body {name!r}: radius must be a number > 0, got "
+                             f"{radius!r}")
+        self.name = name
+        self.centre = c.copy()
+        self.centre0 = c.copy()
+        self.radius = float(radius)
+        self.force = np.zeros(3)
+
+    def move_by(self, d) -> None:
+        dx, dy, dz = (float(v) for v in np.asarray(d, dtype=np.float64).reshape(3))
+        c = self.centre
+        c[0] += dx
+        c[1] += dy
+        c[2] += dz
+
+    def __repr__(self) -> str:
+        return f"SphereBody({self.name!r}, centre={self.centre.tolist()}, radius={self.radius})"

@@ -70,11 +70,11 @@ def test_wrong_arguments_are_one_line_error(tmp_path):
 
 def test_unsupported_method_is_one_line_error(tmp_path):
     s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
-                          "sim.createSphereBody(None)\n")
+                          "sim.visitRefStressPairs2d(None)\n")
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
     assert r.stderr.strip().splitlines() == [
-        "error: s.py:4: LsmMpi.createSphereBody is not supported by dembatch: not yet "
+        "error: s.py:4: LsmMpi.visitRefStressPairs2d is not supported by dembatch: not yet "
         "implemented (next issue: interaction groups / field savers)"]
 
 

@@ -1164,6 +1164,26 @@ class LsmMpi:
     def getWallForce(self, name):
         return Vec3(*self._engine().wall(name).force)
 
+    # ----------------------------------------------------------- sphere bodies
+    def createSphereBody(self, name, posn, radius):
+        """ESyS createSphereBody(name, posn, radius): a fixed spherical body that
+        NRotElasticSphereBodyPrms groups make particles bounce off; returns None."""
+        self._engine().add_sphere_body(name, _vec(posn, f"createSphereBody {name!r} posn"),
+                                       radius)
+
+    def moveSphereBodyBy(self, sphereName, d):
+        """ESyS moveSphereBodyBy(sphereName, d): moves the body's centre by d at once."""
+        self._engine().sphere_body(sphereName).move_by(_vec(d, "moveSphereBodyBy d"))
+
+    def getSphereBodyPosition(self, name):
+        """ESyS getSphereBodyPosition(name): the body's centre (Vec3)."""
+        return Vec3(*self._engine().sphere_body(name).centre)
+
+    def getSphereBodyForce(self, name):
+        """ESyS getSphereBodyForce(name): the total force the body exerted on the particles in
+        the last force pass (Vec3; the walls' sign)."""
+        return Vec3(*self._engine().sphere_body(name).force)
+
     # ----------------------------------------------------------- interactions
     def createInteractionGroup(self, prms):
         """ESyS createInteractionGroup(prms): returns None, as ESyS does."""

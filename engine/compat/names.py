@@ -27,7 +27,7 @@ UNSUPPORTED: dict[str, str] = {
         # interaction laws and their build parameters
         "CappedNRotBondPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
-        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
+        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         # interaction-group handles and their id-pair containers
@@ -61,8 +61,6 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ LsmMpi
     **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (
         "addScalarTriangleSaveField", "addVectorTriangleSaveField",    # triangle field savers
-        "createSphereBody", "getSphereBodyForce", "getSphereBodyPosition",
-        "moveSphereBodyBy",                                            # sphere bodies
         "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
     )},
 }
