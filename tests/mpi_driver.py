@@ -188,6 +188,8 @@ def main() -> None:
     out["bonds"] = np.array(bond_counts)
     out["n_removed"] = g.n_removed
     out["walls"] = np.array([w.origin for w in g.walls.values()])
+    out["sphere_bodies"] = np.array([np.concatenate([b.centre, b.force])
+                                     for b in getattr(g, "sphere_bodies", {}).values()])
     out["comm_seconds"] = sim.comm_timer.seconds if sim.comm is not None else 0.0
     if trace:
         out["trace"] = np.array(trace)
