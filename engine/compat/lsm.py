@@ -1198,6 +1198,10 @@ class LsmMpi:
         if getattr(prms, "rigid", False):
             _note(f"{type(prms).__name__}(rigid=True): ESyS 2.3.5 never passes rigid to its "
                   f"workers, so it has no effect there, nor here")
+        if type(prms).__name__ == "VWFrictionPrms" and not prms.velocity_weakening:
+            _note(f"VWFrictionPrms {prms.name!r}: ESyS 2.3.5 makes it a plain Friction group "
+                  f"(alpha unused) whose shear force stays zero until setTimeStepSize is called "
+                  f"after it; so does dembatch (velocity_weakening=True gives the law)")
         self._engine().add_interaction(prms)
 
     def createGravity(self, prms):
