@@ -166,3 +166,39 @@ def test_law_on_two_ranks(law, tmp_path):
     if one["sphere_bodies"].size:
         assert _rel(one, two, "sphere_bodies") < 1e-9
         assert np.abs(one["sphere_bodies"][0, 3:]).max() > 0
+
+
+def test_sphere_body_calls_of_the_esys_layer(tmp_path):
+    script = tmp_path / "s.py"
+    script.write_text(
+        "from esys.lsm import *\n"
+        "from esys.lsm.util import Vec3, BoundingBox\n"
+        "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
+        "sim.initNeighbourSearch(particleType='NRotSphere', gridSpacing=2.5, verletDist=0.2)\n"
+        "sim.setTimeStepSize(0.001)\n"
+        "sim.setSpatialDomain(BoundingBox(Vec3(-5,-5,-5), Vec3(5,5,5)))\n"
+        "sim.createParticle(NRotSphere(id=0, posn=Vec3(0, 1.4, 0), radius=0.5, mass=1.0))\n"
+        "sim.createSphereBody(name='ball', posn=Vec3(0, 0, 0), radius=1.0)\n"
+        "sim.createInteractionGroup(NRotElasticSphereBodyPrms(name='b', sphereName='ball',"
+        " normalK=100.0))\n"
+        "sim.runTimeStep()\n"
+        "print(sim.getSphereBodyForce('ball'))\n"
+        "sim.moveSphereBodyBy(sphereName='ball', d=Vec3(0.0, 0.5, 0.0))\n"
+        "print(sim.getSphereBodyPosition(name='ball'))\n"
+        "for call in (lambda: sim.removeInteractionGroup('b'),\n"
+        "             lambda: sim.getSphereBodyPosition('nothing'),\n"
+        "             lambda: sim.createInteractionGroup(\n"
+        "                 NRotElasticSphereBodyPrms('c', 'x', 1.0))):\n"
+        "    try:\n"
+        "        call()\n"
+        "    except ValueError as e:\n"
+        "        print('error:', e)\n")
+    from helpers import run_esys_script
+    out = run_esys_script(script, tmp_path).splitlines()
+    f = [float(v) for v in out[0].split()]
+    assert f[0] == 0.0 and f[2] == 0.0
+    assert f[1] == pytest.approx(3.141592654 * 0.5 * 100.0 * 0.1, 1e-5)  # pi r k (r - dist)
+    assert [float(v) for v in out[1].split()] == [0.0, 0.5, 0.0]
+    assert "sphere body groups neither" not in out[2] and "'b'" in out[2]
+    assert "no sphere body named 'nothing'" in out[3]
+    assert "no sphere body named 'x'" in out[4]

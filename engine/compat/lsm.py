@@ -1267,12 +1267,13 @@ class LsmMpi:
         return None
 
     def removeInteractionGroup(self, name):
-        """ESyS removeInteractionGroup(name): removes an unbonded pair group or a wall group
-        (ESyS removes no other kind: it logs an error and carries on; dembatch raises, naming
-        the group, as for an unknown name)."""
+        """ESyS removeInteractionGroup(name): removes an unbonded pair group or a planar wall
+        group (ESyS removes no other kind, sphere body groups neither: it logs an error and
+        carries on; dembatch raises, naming the group, as for an unknown name)."""
         sim = self._engine()
         g = sim.group(name)
-        if not (isinstance(g, PairGroup) or g in sim.wall_groups):
+        sphere = hasattr(getattr(g, "prms", None), "sphereName")
+        if not (isinstance(g, PairGroup) or (g in sim.wall_groups and not sphere)):
             raise ValueError(f"removeInteractionGroup: {name!r} ({type(g).__name__}) is not an "
                              f"unbonded pair group or a wall group, the only kinds ESyS "
                              f"removes (it ignores this call)")
