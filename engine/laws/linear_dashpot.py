@@ -7,9 +7,11 @@ While d < cutoff (r1 + r2), with D = x1 - x2, d = |D|, r = (r1 + r2) / 2:
 at the particles' centres (no torque); the whole relative velocity is damped, its tangential
 part too. Beyond the cut-off there is no force. The pairs are those of the Verlet list (ESyS:
 of its neighbour table), so a cut-off beyond r1 + r2 + verletDist reaches only the pairs found
-at the last rebuild. No history. A tagged group (createInteractionGroupTagged(prms, tag1, mask1,
-tag2, mask2)) takes only the pairs whose tags fit (engine/pairs.py); ESyS 2.3.5 honours the tags
-for this law (measured: tests/data/esys/j_linear_dashpot_tagged).
+at the last rebuild, as in ESyS (measured: tests/data/esys/j_linear_dashpot_long_cutoff; with
+every pair within the cut-off the runs differ by 0.6 of the scale). No history. A tagged group
+(createInteractionGroupTagged(prms, tag1, mask1, tag2, mask2)) takes only the pairs whose tags
+fit (engine/pairs.py); ESyS 2.3.5 honours the tags for this law (measured:
+tests/data/esys/j_linear_dashpot_tagged).
 Parameters (ESyS names): damp, the viscosity (force time / length^2 in 3D, force time / length
 in 2D: F = damp A strain rate); cutoff, the interaction range relative to r1 + r2
 (dimensionless, > 0). Measured against ESyS 2.3.5: tests/data/esys/j_linear_dashpot(_2d).
