@@ -11,8 +11,9 @@ A law file registers its parameter record with one line::
 What a record declares:
 
 category         where the group's forces come in the force pass, in ESyS's order:
-                 "wall" (planar walls), "body" (gravity, buoyancy), "pair" (unbonded pair laws,
-                 triangle meshes), "bond" (bonded pair laws), "damping"
+                 "wall" (planar walls, then sphere bodies: order=1), "body" (gravity,
+                 buoyancy), "pair" (unbonded pair laws, triangle meshes), "bond" (bonded pair
+                 laws), "damping"
 group            how its interaction group is built: ``group(prms, sim) -> group``. Default by
                  category: "pair" -> engine.pairs.PairGroup (the shared Verlet list, one
                  history row per pair, carried across rebuilds by particle ids), "bond" ->
