@@ -16,8 +16,8 @@ The shear force is not accumulated: ESyS 2.3.5 recomputes it from this step's di
 (its source assigns, not adds, the increment), so the law keeps no history. PI is ESyS's literal
 3.1415926: the binary (Debian's 2.3.5) follows it (agreement 6e-17 of the scale; with math.pi
 2.5e-7), and applies no torque: spinning RotSpheres keep their spins (both measured:
-tests/data/esys/j_hertz_mindlin_visco). Out of contact there is no
-force. dt is the time step size (ESyS passes it to the group when it is created).
+tests/data/esys/j_hertz_mindlin_visco, and in 2D j_hertz_mindlin_visco_2d). Out of contact
+there is no force. dt is the time step size (ESyS passes it to the group when it is created).
 Parameters (ESyS names): youngsModulus E (force / length^2); poissonsRatio nu (-1 < nu < 0.5);
 dynamicMu, friction coefficient (dimensionless); restitution, coefficient of restitution
 (0 < e <= 1; 1: no damping). Masses are the particles' masses.

@@ -1,0 +1,33 @@
+# Hertz-Mindlin contacts with viscous damping: 4 RotSpheres of unequal radius and mass with spin
+# colliding obliquely in 2D (force2dComputations) under gravity onto an elastic floor, sticking,
+# slipping, parting.
+# HertzMindlinViscoPrms(youngsModulus=1e4, poissonsRatio=0.3, dynamicMu=0.4, restitution=0.6)
+from esys.lsm import *
+from esys.lsm.util import Vec3, BoundingBox
+def f17(v): return '%.17g' % v
+sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])
+sim.initNeighbourSearch(particleType="RotSphere", gridSpacing=3.0, verletDist=0.3)
+sim.setNumTimeSteps(4000)
+sim.setTimeStepSize(0.0005)
+sim.setSpatialDomain(BoundingBox(Vec3(-20,-20,-20), Vec3(20,20,20)))
+sim.force2dComputations(True)
+specs = [(0, (-1.6, 1.2, 0.0), 1.0, 1.0, (1.5, 0.0, 0.0), (0, 0, 2.0)),
+         (1, (1.5, 0.9, 0.0), 0.8, 0.7, (-1.5, 0.1, 0.0), (0, 0, -1.0)),
+         (2, (0.1, 3.0, 0.0), 0.6, 0.5, (0.3, -2.0, 0.0), (0, 0, 3.0)),
+         (3, (0.0, -1.2, 0.0), 1.2, 2.0, (0.0, 0.0, 0.0), (0, 0, 0))]
+for i, x, r, m, v, w in specs:
+    p = RotSphere(id=i, posn=Vec3(*x), radius=r, mass=m)
+    p.setLinearVelocity(Vec3(*v)); p.setAngularVelocity(Vec3(*w))
+    sim.createParticle(p)
+sim.createWall(name="floor", posn=Vec3(0,-2.4,0), normal=Vec3(0,1,0))
+sim.createInteractionGroup(NRotElasticWallPrms(name="floor_el", wallName="floor", normalK=10000.0))
+sim.createInteractionGroup(GravityPrms(name="g", acceleration=Vec3(0,-9.81,0)))
+prms = HertzMindlinViscoPrms(name="hmv", youngsModulus=10000.0, poissonsRatio=0.3, dynamicMu=0.4, restitution=0.6)
+sim.createInteractionGroup(prms)
+for n in range(1, 4001):
+    sim.runTimeStep()
+    if n % 10 == 0:
+        for p in sorted(sim.getParticleList(), key=lambda q: q.getId()):
+            x = p.getPosn(); v = p.getVelocity(); w = p.getAngularVelocity()
+            print(n, p.getId(), ' '.join(f17(c) for c in (x[0], x[1], x[2], v[0], v[1], v[2], w[0], w[1], w[2])))
+sim.exit()
