@@ -1176,6 +1176,26 @@ class LsmMpi:
     def getWallForce(self, name):
         return Vec3(*self._engine().wall(name).force)
 
+    # ----------------------------------------------------------- sphere bodies
+    def createSphereBody(self, name, posn, radius):
+        """ESyS createSphereBody(name, posn, radius): a fixed spherical body that
+        NRotElasticSphereBodyPrms groups make particles bounce off; returns None."""
+        self._engine().add_sphere_body(name, _vec(posn, f"createSphereBody {name!r} posn"),
+                                       radius)
+
+    def moveSphereBodyBy(self, sphereName, d):
+        """ESyS moveSphereBodyBy(sphereName, d): moves the body's centre by d at once."""
+        self._engine().sphere_body(sphereName).move_by(_vec(d, "moveSphereBodyBy d"))
+
+    def getSphereBodyPosition(self, name):
+        """ESyS getSphereBodyPosition(name): the body's centre (Vec3)."""
+        return Vec3(*self._engine().sphere_body(name).centre)
+
+    def getSphereBodyForce(self, name):
+        """ESyS getSphereBodyForce(name): the total force the body exerted on the particles in
+        the last force pass (Vec3; the walls' sign)."""
+        return Vec3(*self._engine().sphere_body(name).force)
+
     # ----------------------------------------------------------- interactions
     def createInteractionGroup(self, prms):
         """ESyS createInteractionGroup(prms): returns None, as ESyS does."""
@@ -1190,6 +1210,10 @@ class LsmMpi:
         if getattr(prms, "rigid", False):
             _note(f"{type(prms).__name__}(rigid=True): ESyS 2.3.5 never passes rigid to its "
                   f"workers, so it has no effect there, nor here")
+        if type(prms).__name__ == "VWFrictionPrms" and not prms.velocity_weakening:
+            _note(f"VWFrictionPrms {prms.name!r}: ESyS 2.3.5 makes it a plain Friction group "
+                  f"(alpha unused) whose shear force stays zero until setTimeStepSize is called "
+                  f"after it; so does dembatch (velocity_weakening=True gives the law)")
         self._engine().add_interaction(prms)
 
     def createGravity(self, prms):
@@ -1213,14 +1237,15 @@ class LsmMpi:
         self.createInteractionGroup(prms)
 
     _TAGGED_PAIR = ("NRotElasticPrms", "RotElasticPrms", "NRotFrictionPrms", "FrictionPrms",
-                    "RotFrictionPrms")
+                    "RotFrictionPrms", "LinearDashpotPrms")
     _TAGS_IGNORED = ("NRotFrictionPrms", "RotElasticPrms")   # by ESyS 2.3.5 itself
 
     def createInteractionGroupTagged(self, prms, *args, **kwargs):
         """ESyS createInteractionGroupTagged(prms, tag1, mask1, tag2, mask2) for the pair laws
-        NRotElastic, Friction and RotFriction: the group takes only the pairs whose tags fit
-        (engine/pairs.py says how ESyS matches them); for NRotFriction and RotElastic ESyS
-        2.3.5 ignores the tags (its workers never read them) and so does dembatch, with a note;
+        NRotElastic, Friction, RotFriction and LinearDashpot: the group takes only the pairs
+        whose tags fit (engine/pairs.py says how ESyS matches them); for NRotFriction and
+        RotElastic ESyS 2.3.5 ignores the tags (its workers never read them) and so does
+        dembatch, with a note;
         createInteractionGroupTagged(NRotElasticWallPrms, tag, mask): the wall acts only on
         particles with (tag & mask) == (their tag & mask). Returns None."""
         name = type(prms).__name__
@@ -1232,7 +1257,7 @@ class LsmMpi:
             g.set_tag_filter(_int(tag, "tag"), _int(mask, "mask"))
             g.on_rebuild(sim, None)
             return None
-        if name == "LinearDashpotPrms" or name not in self._TAGGED_PAIR:
+        if name not in self._TAGGED_PAIR:
             if f"esys.lsm.{name}" in in_section_lsm:
                 raise unsupported_name(f"esys.lsm.{name}")
             raise ValueError(f"createInteractionGroupTagged takes {', '.join(self._TAGGED_PAIR)} "
@@ -1254,12 +1279,13 @@ class LsmMpi:
         return None
 
     def removeInteractionGroup(self, name):
-        """ESyS removeInteractionGroup(name): removes an unbonded pair group or a wall group
-        (ESyS removes no other kind: it logs an error and carries on; dembatch raises, naming
-        the group, as for an unknown name)."""
+        """ESyS removeInteractionGroup(name): removes an unbonded pair group or a planar wall
+        group (ESyS removes no other kind, sphere body groups neither: it logs an error and
+        carries on; dembatch raises, naming the group, as for an unknown name)."""
         sim = self._engine()
         g = sim.group(name)
-        if not (isinstance(g, PairGroup) or g in sim.wall_groups):
+        sphere = hasattr(getattr(g, "prms", None), "sphereName")
+        if not (isinstance(g, PairGroup) or (g in sim.wall_groups and not sphere)):
             raise ValueError(f"removeInteractionGroup: {name!r} ({type(g).__name__}) is not an "
                              f"unbonded pair group or a wall group, the only kinds ESyS "
                              f"removes (it ignores this call)")

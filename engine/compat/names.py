@@ -25,12 +25,11 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
+        "CappedNRotBondPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
-        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
+        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
-        "VWFrictionPrms",
         # interaction-group handles and their id-pair containers
         "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
         "ParticleIdPairVector",
@@ -58,8 +57,6 @@ UNSUPPORTED: dict[str, str] = {
 
     # ------------------------------------------------------------------ LsmMpi
     **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (
-        "createSphereBody", "getSphereBodyForce", "getSphereBodyPosition",
-        "moveSphereBodyBy",                                            # sphere bodies
         "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
     )},
 }
