@@ -558,5 +558,11 @@ def analyse(targets, root, plots, against, **options):
             click.echo(f"plot: {f}")
 
 
+# ESyS-Particle's post-processing tools (dembatch/tools_cli.py)
+from dembatch.tools_cli import fracextract_cmd, grainextract_cmd  # noqa: E402
+
+main.add_command(grainextract_cmd)
+main.add_command(fracextract_cmd)
+
 if __name__ == "__main__":
     main()

@@ -1,0 +1,224 @@
+"""Fragments and cracks (engine/fragments.py) on constructed cases, and dembatch's grainextract /
+fracextract against ESyS-Particle 2.3.5's own tools on recorded snapshots
+(tests/data/esys_tools/, README.md there says how they were made)."""
+import gzip
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from dembatch.cli import main
+from engine.compat import esys_tools as T
+from engine.fragments import find_cracks, find_fragments
+
+DATA = Path(__file__).parent / "data" / "esys_tools"
+
+
+# --------------------------------------------------------------------------- constructed cases
+
+def test_fragments_chain_and_singles():
+    # ids 10-11-12 chain, 20-21 pair (its bond broken), 30 alone, a bond to an unknown id 99
+    ids = [30, 12, 21, 10, 20, 11]
+    bonds = [[10, 11], [11, 12], [20, 21], [30, 99]]
+    masses = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+    radii = [1.0, 1.0, 1.0, 0.5, 1.0, 1.0]
+    f = find_fragments(ids, bonds, masses, radii, broken=[False, False, True, False])
+    # numbered by smallest id: {10,11,12} 0, {20} 1, {21} 2, {30} 3
+    assert f.n == 4
+    assert f.label.tolist() == [3, 0, 2, 0, 1, 0]
+    assert f.count.tolist() == [3, 1, 1, 1]
+    assert np.allclose(f.mass, [2 + 4 + 6, 5, 3, 1])
+    v1 = 4.0 / 3.0 * np.pi
+    assert np.allclose(f.volume, [2 * v1 + v1 / 8, v1, v1, v1])
+    assert f.largest_fraction() == pytest.approx(12 / 21)
+    # breaking steps work as the mask: -1 intact
+    g = find_fragments(ids, bonds, masses, radii, broken=[-1, 7, -1, -1])
+    assert g.count.tolist() == [2, 1, 2, 1]  # {10,11} {12} {20,21} {30}
+
+
+def test_fragments_empty_and_all_bonded():
+    f = find_fragments([], np.zeros((0, 2)))
+    assert f.n == 0 and np.isnan(f.largest_fraction())
+    f = find_fragments([1, 2, 3], [[1, 2], [2, 3], [3, 1]], masses=[1, 1, 1])
+    assert f.n == 1 and f.largest_fraction() == 1.0
+    with pytest.raises(ValueError, match="unique"):
+        find_fragments([1, 1], [])
+
+
+def test_cracks_geometry():
+    ids = [1, 2, 3]
+    pos = [[0, 0, 0], [3, 0, 0], [0, 0, 4]]
+    rad = [1.0, 2.0, 1.0]
+    c = find_cracks(ids, pos, rad, [[1, 2], [3, 1], [2, 3]], [50, 70, -1], tags=[4, 5, 6])
+    assert c.n == 2
+    assert c.step.tolist() == [50, 70] and c.tag.tolist() == [4, 5]
+    assert c.id1.tolist() == [1, 3] and c.id2.tolist() == [2, 1]
+    # bond 1-2: centres 3 apart, radii 1:2 -> the point 1 from particle 1
+    assert np.allclose(c.position[0], [1, 0, 0]) and np.allclose(c.normal[0], [1, 0, 0])
+    assert c.size[0] == 1.5 and c.distance[0] == 3.0
+    # bond 3-1: equal radii -> the mid-point, normal from 3 to 1
+    assert np.allclose(c.position[1], [0, 0, 2]) and np.allclose(c.normal[1], [0, 0, -1])
+    # a bond to a particle not there is left out
+    assert find_cracks([1], [[0, 0, 0]], [1.0], [[1, 2]], [3]).n == 0
+
+
+# --------------------------------------------------------------------------- ESyS's tools
+
+def _unpack(case: str, tmp_path: Path) -> Path:
+    d = tmp_path / case
+    d.mkdir()
+    for f in (DATA / case / "snapshots").glob("*.gz"):
+        with gzip.open(f, "rb") as src, open(d / f.name[:-3], "wb") as dst:
+            shutil.copyfileobj(src, dst)
+    return d
+
+
+def _esys(case: str, name: str) -> str:
+    return gzip.open(DATA / case / "esys_output" / (name + ".gz"), "rt").read()
+
+
+def _numbers(text: str) -> np.ndarray:
+    return np.array([[float(v) for v in line.split()] for line in text.splitlines()])
+
+
+def _same(ours: str, theirs: str) -> None:
+    """The same rows and numbers (to 1e-9 of each number; ESyS writes 6 digits, ours the same
+    format, so in practice the texts are identical)."""
+    a, b = _numbers(ours), _numbers(theirs)
+    assert a.shape == b.shape
+    assert np.allclose(a, b, rtol=1e-9, atol=0)
+    assert ours == theirs
+
+
+def _run(args, cwd: Path):  # noqa: ARG001 - cwd: the tools take no working directory
+    r = CliRunner().invoke(main, args, catch_exceptions=False)
+    return r
+
+
+@pytest.fixture(scope="module")
+def rot(tmp_path_factory):
+    return _unpack("rot_crush", tmp_path_factory.mktemp("esys"))
+
+
+@pytest.fixture(scope="module")
+def nrot(tmp_path_factory):
+    return _unpack("nrot_crush", tmp_path_factory.mktemp("esys"))
+
+
+def test_grainextract_matches_esys(rot, tmp_path):
+    for t in (0, 1000, 3000):
+        o = {k: str(tmp_path / f"{k}_{t}") for k in ("oc", "om", "list", "ocp")}
+        r = _run(["grainextract", "-i", str(rot / f"snap_t={t}_0.txt"), "-oc", o["oc"],
+                  "-om", o["om"], "-list", o["list"], "-ocp", o["ocp"]], rot)
+        assert r.exit_code == 0, r.output
+        for k, path in o.items():
+            _same(Path(path).read_text(), _esys("rot_crush", f"ge_{k}_{t}.txt"))
+    assert "51 components found" in r.output
+    d = tmp_path / "d"
+    r = _run(["grainextract", "-i", str(rot / "snap_t=3000_0.txt"), "-dm", f"{d}m", "2.0", "0",
+              "-dc", f"{d}c", "-dd", f"{d}d", "1.5", "1", "-ds", f"{d}s", "1.5", "-p", "50"], rot)
+    assert r.exit_code == 0, r.output
+    for k in "mcds":
+        _same(Path(f"{d}{k}.p").read_text(), _esys("rot_crush", f"ge_d{k}_3000.txt.p"))
+    assert "Diameter at 50 percentile mass : 1.31057" in r.output
+    r = _run(["grainextract", "-i", str(rot / "snap_t=3000_0.txt"), "-btag", "3",
+              "-oc", f"{d}b"], rot)
+    _same(Path(f"{d}b").read_text(), _esys("rot_crush", "ge_oc_btag3_3000.txt"))
+
+
+def test_grainextract_full_precision_agrees(rot):
+    # our masses at full precision, rounded as ESyS prints them, are ESyS's numbers
+    fr, pos = T.grainextract_fragments(T.read_frame(str(rot / "snap_t=3000_0.txt")))
+    theirs = _numbers(_esys("rot_crush", "ge_om_3000.txt"))
+    assert np.array_equal(theirs[:, 0], np.arange(fr.n))
+    assert np.all(np.abs(fr.mass - theirs[:, 1]) <= 5e-6 * np.abs(theirs[:, 1]))
+    assert fr.count.sum() == 126
+
+
+@pytest.mark.parametrize("case,args,ref", [
+    ("rot_crush", ["-rot", "-t", "0", "13", "250"], "fe.txt"),
+    ("rot_crush", ["-rot", "-ip", "-t", "0", "13", "250"], "fe_ip.txt"),
+    ("rot_crush", ["-rot", "-vtk", "-t", "0", "13", "250"], "fe.vtu"),
+    ("nrot_crush", ["-t", "0", "11", "200"], "fe.txt"),
+    ("nrot_crush", ["-tag", "1", "-t", "0", "11", "200"], "fe_tag1.txt"),
+    ("nrot_crush", ["-vtk", "-t", "0", "11", "200"], "fe.vtu"),
+])
+def test_fracextract_matches_esys(case, args, ref, rot, nrot, tmp_path):
+    d = rot if case == "rot_crush" else nrot
+    out = tmp_path / ref
+    r = _run(["fracextract", "-i", str(d / "snap"), "-o", str(out), *args], d)
+    assert r.exit_code == 0, r.output
+    theirs = _esys(case, ref)
+    if ref.endswith(".vtu"):
+        assert out.read_text() == theirs
+    else:
+        _same(out.read_text(), theirs)
+
+
+def test_fracextract_list_and_profile_match_esys(nrot, tmp_path):
+    r = _run(["fracextract", "-i", str(nrot / "snap"), "-o", str(tmp_path / "x"), "-list",
+              str(tmp_path / "l"), "-t", "0", "6", "200"], nrot)
+    assert r.exit_code == 0, r.output
+    _same((tmp_path / "x").read_text(), _esys("nrot_crush", "fe_x.txt"))
+    for s in (200, 400, 600, 800, 1000):
+        name = f"l_t={s}_0.txt"
+        _same((tmp_path / name).read_text(), _esys("nrot_crush", f"fe_list_t={s}_0.txt"))
+    r = _run(["fracextract", "-i", str(nrot / "snap"), "-prof", str(tmp_path / "p"), "0", "6",
+              "6", "-t", "0", "11", "200"], nrot)
+    assert r.exit_code == 0, r.output
+    _same((tmp_path / "p").read_text(), _esys("nrot_crush", "fe_prof.txt"))
+
+
+@pytest.mark.slow
+def test_fracextract_vtu_reads_back_with_vtk(rot, tmp_path):
+    vtk = pytest.importorskip("vtk")
+    out = tmp_path / "f.vtu"
+    assert _run(["fracextract", "-i", str(rot / "snap"), "-o", str(out), "-vtk", "-rot", "-t",
+                 "0", "13", "250"], rot).exit_code == 0
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(str(out))
+    reader.Update()
+    g = reader.GetOutput()
+    c = T.fracextract(str(rot / "snap"), 0, 13, 250, rot=True)
+    assert g.GetNumberOfPoints() == c.n == 189
+    pd = g.GetPointData()
+    names = {pd.GetArrayName(k) for k in range(pd.GetNumberOfArrays())}
+    assert names == {"time", "radius", "distance", "normal", "tag"}
+    from vtk.util.numpy_support import vtk_to_numpy
+    assert np.array_equal(vtk_to_numpy(pd.GetArray("time")), c.step)
+    pts = vtk_to_numpy(g.GetPoints().GetData())
+    assert np.allclose(pts, c.position, rtol=5e-6, atol=1e-5)
+
+
+def test_tools_bad_input_one_line(rot, tmp_path):
+    out = tmp_path / "o.txt"
+    cases = [
+        (["fracextract", "-i", str(rot / "snap"), "-o", str(out), "-rot", "-t", "0", "14",
+          "250"], "step 3250 missing"),
+        (["fracextract", "-i", str(rot / "snap"), "-o", str(out), "-t", "0", "3", "250"],
+         "give -rot"),
+        (["fracextract", "-i", str(rot / "snap"), "-o", str(out), "-t", "0", "1", "250"],
+         "N must be >= 2"),
+        (["fracextract", "-i", str(rot / "snap"), "-o", str(out), "-pl", "-t", "0", "2",
+          "250"], "-pl is not implemented"),
+        (["grainextract", "-i", str(rot / "nothere_t=0_0.txt"), "-oc", str(out)],
+         "cannot read"),
+        (["grainextract", "-i", str(rot / "snap_t=0_0.txt"), "-dm", str(out), "1.0", "0"],
+         "BASE must be > 1"),
+    ]
+    for args, msg in cases:
+        r = CliRunner().invoke(main, args)
+        assert r.exit_code == 2, (args, r.output)
+        lines = [ln for ln in r.output.splitlines() if ln.strip()]
+        assert len(lines) == 1 and msg in lines[0], r.output
+        assert not out.exists() and not list(tmp_path.glob("*.tmp"))
+    # a data file named by a header missing: the step and the file named
+    d = tmp_path / "partial"
+    shutil.copytree(rot, d)
+    (d / "snap_t=500_1.txt").unlink()
+    r = CliRunner().invoke(main, ["fracextract", "-i", str(d / "snap"), "-o", str(out), "-rot",
+                                  "-list", str(tmp_path / "l"), "-t", "0", "4", "250"])
+    assert r.exit_code == 2 and "snap_t=500_1.txt" in r.output and "step 500" in r.output
+    assert not out.exists() and not list(tmp_path.glob("l_t=*"))
