@@ -24,6 +24,9 @@ settings. Example
     ranks = 1                 # MPI ranks per job (int >= 1): mpiexec -n N (srun under SLURM)
     mpi_dims = [0, 0, 0]      # optional: boxes along x, y, z (ESyS mpiDimList; 0 = chosen)
     checkpoint_every = 5000   # steps (int >= 1); default: max(1, time.steps // 10) of each point
+    snapshot_every = 2000     # particle snapshots into the job's snapshots.h5 (int >= 0; 0 =
+                              # none); default: max(1, time.steps // SNAPSHOTS) with the
+                              # scenario's SNAPSHOTS constant (engine/snapshots.py)
     max_parallel = 2          # jobs at once for the local scheduler (default: CPU cores)
     [run.slurm]
     time = "00:30:00"         # [D-]HH:MM:SS, MM:SS or minutes (a string or an integer)
@@ -83,7 +86,8 @@ identity of one point (jobs with the same hash are the same job).
 ``Experiment.run`` holds the run settings with defaults filled in; ``run["checkpoint_every"]``
 is None when it was not given and the points' ``time.steps`` differ — ``run_settings(i)`` gives
 the settings of point ``i`` with it always filled in. ``run["slurm"]["time_seconds"]`` is the
-time limit in seconds.
+time limit in seconds. ``run["snapshot_every"]`` is there only when given (a job without it takes
+its scenario's default); like every run setting it is not part of a job's identity.
 """
 from __future__ import annotations
 
@@ -106,7 +110,7 @@ __all__ = ["AnalysisTable", "Experiment", "ExperimentError", "load_analysis_tabl
 FILENAME = "experiment.toml"
 TABLES = ("experiment", "parameters", "sweep", "run", "analysis", "record")
 EXPERIMENT_KEYS = ("name", "scenario", "description")
-RUN_KEYS = ("ranks", "mpi_dims", "checkpoint_every", "max_parallel", "slurm")
+RUN_KEYS = ("ranks", "mpi_dims", "checkpoint_every", "snapshot_every", "max_parallel", "slurm")
 SLURM_KEYS = ("time", "partition", "account", "signal_seconds", "array_limit", "mpi")
 SEED = "packing.seed"
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -517,6 +521,8 @@ class _Loader:
             "max_parallel": self.integer(table, "run", "max_parallel",
                                          max(1, (os.cpu_count() or 1) // ranks), 1),
         }
+        if "snapshot_every" in table:     # absent: the scenario's default (jobs/runner.py)
+            run["snapshot_every"] = self.integer(table, "run", "snapshot_every", None, 0)
         if "mpi_dims" in table:
             dims = table["mpi_dims"]
             if (not isinstance(dims, list) or len(dims) != 3 or any(

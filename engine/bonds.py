@@ -5,6 +5,13 @@ constants (fixed when the bond is made) and state (last forces), for any bond la
 A bond law record provides ``constants(pos1, pos2, rad1, rad2, two_d)``, ``forces(sim, bonds)``,
 ``broken(bonds) -> mask``, ``potential_energy(bonds)`` and ``state_width``; optionally
 ``initial_state(pos1, pos2)``.
+
+Every group keeps the log of its broken bonds: ``broken_id1``, ``broken_id2`` (particle ids, as
+the bond had them) and ``broken_step`` (int64, the step in which the bond was removed, i.e. the
+step whose start found it broken with the previous step's forces — ESyS's updateInteractions),
+in (step, pair key) order. The log is part of the group's state, so checkpoints keep it (a resume
+continues it bit for bit) and job snapshots (engine/snapshots.py) list each broken bond with
+its step.
 """
 from __future__ import annotations
 
@@ -32,6 +39,9 @@ class BondGroup:
         self.id1 = np.asarray(id1, np.int64)
         self.id2 = np.asarray(id2, np.int64)
         self.n_broken = 0
+        self.broken_id1 = np.zeros(0, np.int64)
+        self.broken_id2 = np.zeros(0, np.int64)
+        self.broken_step = np.zeros(0, np.int64)
         self._map_slots(sim)
         if np.any(self.s1 < 0) or np.any(self.s2 < 0):
             k = int(np.argmax((self.s1 < 0) | (self.s2 < 0)))
@@ -83,6 +93,11 @@ class BondGroup:
             return np.zeros(0, np.int64)
         keys = self.pair_keys()[broken]
         self.n_broken += int(broken.sum())
+        order = np.argsort(keys, kind="stable")
+        self.broken_id1 = np.concatenate([self.broken_id1, self.id1[broken][order]])
+        self.broken_id2 = np.concatenate([self.broken_id2, self.id2[broken][order]])
+        self.broken_step = np.concatenate([self.broken_step,
+                                           np.full(int(broken.sum()), sim.step, np.int64)])
         self._keep(~broken)
         return keys
 

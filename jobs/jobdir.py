@@ -194,6 +194,11 @@ class JobDir:
     def series_path(self) -> Path:
         return self.path / "series.h5"
 
+    @property
+    def snapshots_path(self) -> Path:
+        """The job's particle snapshots (engine/snapshots.py)."""
+        return self.path / "snapshots.h5"
+
     def log(self, msg: str) -> None:
         with open(self.path / "log.txt", "a") as fh:
             fh.write(f"{time.strftime('%Y-%m-%d %H:%M:%S')} [{os.getpid()}] {msg}\n")

@@ -6,6 +6,12 @@ end writing a checkpoint every run.checkpoint_every steps (the last two are kept
 SIGTERM, SIGINT or SIGUSR1 (SLURM's warning before the time limit) writes a checkpoint at the
 next step boundary and exits with EXIT_INTERRUPTED. The state file follows every change.
 
+Snapshots (engine/snapshots.py): every run.snapshot_every steps (0: none; absent or None: the
+scenario's default, engine.snapshots.default_every), at step 0 and at the last step, the whole
+state is gathered (like a checkpoint) and kept in memory on rank 0; they are written to
+snapshots.h5 atomically just before each checkpoint, and on resume snapshots.h5 is cut back to
+the checkpoint's step, like series.h5.
+
 On several MPI ranks (launched as ``mpiexec -n N dembatch run JOB`` or ``srun``), every rank runs
 the same loop on its part of the domain (engine.parallel); rank 0 alone holds the lock and writes
 the state, log, series and checkpoints (gathered from all ranks). A signal to any rank is seen
@@ -27,6 +33,7 @@ from engine.parallel.comm import Team
 from engine.record import add_records
 from engine.scenarios import SCENARIOS
 from engine.series import SeriesFile, attach
+from engine.snapshots import SnapshotFile, default_every
 from jobs.jobdir import JobDir
 
 EXIT_DONE = 0
@@ -63,11 +70,13 @@ def _slurm_id() -> str | None:
     return os.environ.get("SLURM_JOB_ID")
 
 
-def _checkpoint(job: JobDir, sim, series) -> None:
+def _checkpoint(job: JobDir, sim, series, snaps=None) -> None:
     whole = sim.global_simulation()     # collective on ranks; the whole state on rank 0
     if not sim.is_root:
         return
     series.flush()
+    if snaps is not None:
+        snaps.commit()
     save_checkpoint(whole, job.checkpoint_path(sim.step), scenario=job.spec["scenario"],
                     meta={"job_id": job.id, "hash": job.spec["hash"], "ranks": sim.n_ranks})
     job.rotate_checkpoints(2)
@@ -156,6 +165,7 @@ def _load_or_build(job, spec, team):
     if sim is None:
         if team.root:
             job.series_path.unlink(missing_ok=True)
+            job.snapshots_path.unlink(missing_ok=True)
         sim = scenario.build(spec["params"])
         if team.root:
             job.log("built the scenario from its parameters")
@@ -177,28 +187,52 @@ class _NoSeries:
         pass
 
 
+def snapshot_every(spec: dict) -> int:
+    """Steps between a job's snapshots: its run.snapshot_every, or the scenario's default."""
+    n = spec.get("run", {}).get("snapshot_every")
+    if n is None:
+        return default_every(SCENARIOS[spec["scenario"]], int(spec["params"]["time.steps"]))
+    return int(n)
+
+
 def _run(job, spec, total, every, progress, team, in_loop) -> int:
     sim = _load_or_build(job, spec, team)
     root = team.root
+    snap_every = snapshot_every(spec)
+    snaps = None
     if root:
         series = SeriesFile(job.series_path)
         series.truncate_after(sim.step)
         attach(sim, series)
+        if snap_every > 0:
+            snaps = SnapshotFile(job.snapshots_path, snap_every,
+                                 meta={"job_id": job.id, "hash": spec["hash"],
+                                       "scenario": spec["scenario"]})
+        SnapshotFile(job.snapshots_path, snap_every).truncate_after(sim.step)
     else:
         series = _NoSeries()
+
+    def take_snapshot():
+        if snap_every > 0 and (sim.step % snap_every == 0 or sim.step == total):
+            whole = sim.global_simulation()     # collective on ranks; on rank 0 only
+            if snaps is not None:
+                snaps.take(whole)
     in_loop[0] = True
     last_beat = time.time()
     try:
         with _Signals() as sig:
             sim.start()
+            if sim.step == 0:
+                take_snapshot()
             while sim.step < total:
                 sim.step_once()
+                take_snapshot()
                 if progress is not None:
                     progress(sim.step, total)
                 stop = team.any(sig.received is not None) and (
                     sig.received or "a signal to another rank")
                 if stop:
-                    _checkpoint(job, sim, series)
+                    _checkpoint(job, sim, series, snaps)
                     if root:
                         job.update_state(status="interrupted", step=sim.step)
                         job.log(f"interrupted by {stop} at step {sim.step}")
@@ -206,12 +240,12 @@ def _run(job, spec, total, every, progress, team, in_loop) -> int:
                               f"resume with: dembatch resume {job.id}", flush=True)
                     return EXIT_INTERRUPTED
                 if sim.step % every == 0 and sim.step < total:
-                    _checkpoint(job, sim, series)
+                    _checkpoint(job, sim, series, snaps)
                 now = time.time()
                 if root and now - last_beat > HEARTBEAT_SECONDS:
                     job.update_state(step=sim.step, heartbeat=now)
                     last_beat = now
-            _checkpoint(job, sim, series)
+            _checkpoint(job, sim, series, snaps)
     finally:
         series.close()
     if root:

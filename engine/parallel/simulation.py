@@ -40,6 +40,7 @@ from engine.particles import Particles
 from engine.simulation import Simulation
 
 BOND_FIELDS = ("id1", "id2", "d0", "const", "state", "rsum")
+BROKEN_FIELDS = ("broken_id1", "broken_id2", "broken_step")   # a bond group's broken-bond log
 #: every this many neighbour rebuilds, the cuts move if a rank holds more than REBALANCE_RATIO
 #: times the mean number of particles (deterministic: it depends on the state only)
 REBALANCE_EVERY = 20
@@ -500,7 +501,8 @@ class ParallelSimulation(Simulation):
                 groups.append({"keys": g.keys, "history": g.history, "pi": ids[g.pi],
                                "pj": ids[g.pj]})
             elif isinstance(g, BondGroup):
-                groups.append(_bond_rows(g, slice(None)))
+                groups.append(dict(_bond_rows(g, slice(None)),
+                                   **{f: getattr(g, f) for f in BROKEN_FIELDS}))
             else:
                 d = {}
                 for f, companions in g.slot_fields.items():
@@ -554,6 +556,14 @@ class ParallelSimulation(Simulation):
                 for f in BOND_FIELDS:
                     setattr(c, f, np.ascontiguousarray(cat[f][first]))
                 c.s1, c.s2 = slots(c.id1), slots(c.id2)
+                # the broken-bond logs: a bond computed on two ranks broke on both, in the
+                # same step; once each, in (step, key) order
+                log = {f: np.concatenate([r[f] for r in rows]) for f in BROKEN_FIELDS}
+                bkeys = id_keys(log["broken_id1"], log["broken_id2"])
+                _, first = np.unique(bkeys, return_index=True)
+                first = first[np.lexsort((bkeys[first], log["broken_step"][first]))]
+                for f in BROKEN_FIELDS:
+                    setattr(c, f, np.ascontiguousarray(log[f][first]))
                 c.n_broken = self._broken_offset[g.name] + int(round(
                     broken[self.bond_groups.index(g)]))
             else:

@@ -56,6 +56,10 @@ SCHEMA = {
 #: laws users may replace by ESyS name (engine/scenarios/laws.py)
 LAWS = {"friction": LawSlot("friction", "pair", "NRotFrictionPrms", group="friction")}
 
+#: snapshots per run by default (a job's [run] snapshot_every: max(1, time.steps // SNAPSHOTS);
+#: engine/snapshots.py): hopper_sweep (40000 steps): every 1000 steps, the discharge in 40 frames
+SNAPSHOTS = 40
+
 #: the walls and interaction groups build() makes (a [record] entry may name them)
 WALLS = ("left_wall", "right_wall", "back_wall", "front_wall")
 GROUPS = ("left_wall_repell", "right_wall_repell", "back_wall_repell", "front_wall_repell",

@@ -56,6 +56,11 @@ SCHEMA = {
 #: laws users may replace by ESyS name (engine/scenarios/laws.py)
 LAWS = {"friction": LawSlot("friction", "pair", "NRotFrictionPrms", group="pp_friction")}
 
+#: snapshots per run by default (a job's [run] snapshot_every: max(1, time.steps // SNAPSHOTS);
+#: engine/snapshots.py): shear_sweep (90000 steps) every 3000 steps, 30 frames of the servo
+#: and shear phases
+SNAPSHOTS = 30
+
 #: the walls and interaction groups build() makes (a [record] entry may name them)
 WALLS = ("bottom_wall", "top_wall")
 GROUPS = ("pp_friction", "bwall_bonds", "twall_bonds", "damping")

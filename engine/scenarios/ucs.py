@@ -62,6 +62,11 @@ LAWS = {"bond": LawSlot("bond", "bond", "BrittleBeamPrms", group="pp_bonds", fix
         "friction": LawSlot("friction", "pair", "FrictionPrms", group="friction",
                             rotational=True)}
 
+#: snapshots per run by default (a job's [run] snapshot_every: max(1, time.steps // SNAPSHOTS);
+#: engine/snapshots.py): ucs_sweep (120000 steps) every 3000 steps, 40 frames of the loading
+#: up to and past failure
+SNAPSHOTS = 40
+
 #: the walls and interaction groups build() makes (a [record] entry may name them)
 WALLS = ("bottom_wall", "top_wall")
 GROUPS = ("pp_bonds", "friction", "bottom_wall_repel", "top_wall_repel", "damping1",
