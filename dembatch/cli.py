@@ -558,5 +558,74 @@ def analyse(targets, root, plots, against, **options):
             click.echo(f"plot: {f}")
 
 
+# ---------------------------------------------------------------- looking at the particles
+def _job_arg(r, job):
+    """A job id under the jobs root, or the path of a job directory."""
+    from pathlib import Path
+
+    from jobs.jobdir import JobDir, JobRoot
+    if os.sep in job or job.startswith("."):
+        path = Path(job)
+        if (path / "spec.json").exists():
+            return JobDir(path.resolve())
+        _fail(f"{job}: not a job directory (no spec.json)", 2)
+    try:
+        return JobRoot(r).job(job)
+    except KeyError as exc:
+        _fail(str(exc.args[0]), 2)
+
+
+@main.command("vtk")
+@click.argument("job")
+@click.option("--every", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Only every K-th snapshot (the first, the K+1-th, ...).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), default=None,
+              help="Directory for the files (default: JOB/vtk).")
+@ROOT_OPTION
+def vtk_cmd(job, every, out_dir, root):
+    """Write a job's snapshots as VTK files for ParaView: one .vtu per snapshot (particles as
+    points with radius, Id, particleTag, velocity, displacement, angular velocity, ...; bonds
+    as lines) and JOB.pvd with the times:  paraview JOB/vtk/JOB.pvd"""
+    from dembatch.vtk import VtkError, job_to_vtk
+    j = _job_arg(_root(root), job)
+    try:
+        job_to_vtk(j, out_dir, every, echo=click.echo)
+    except VtkError as exc:
+        _fail(str(exc), 2)
+
+
+@main.command("dump2vtk", context_settings={"help_option_names": ["-h", "--help"]})
+@click.option("-i", "prefix", required=True, metavar="PREFIX",
+              help="Snapshot prefix (CheckPointPrms fileNamePrefix): PREFIX_t=<step>_0.txt.")
+@click.option("-o", "out", required=True, metavar="OUT", help="Output: OUT<frame>.vtu.")
+@click.option("-t", "steps", type=int, nargs=3, required=True, metavar="FIRST N STEP",
+              help="N snapshots, at steps FIRST, FIRST+STEP, ...")
+@click.option("-rot", "rot", is_flag=True, help="RotSphere snapshots (angular velocity).")
+@click.option("-t0", "t0", type=int, default=0, help="Number of the first frame (default 0).")
+@click.option("-unwrap", "unwrap", is_flag=True,
+              help="Positions unwrapped across a periodic boundary (pos - circular shift).")
+@click.option("-rxb", "xbond_dist", type=float, default=None, metavar="DIST",
+              help="Leave out bonds longer than DIST (those across a periodic boundary).")
+@click.option("-relative-path", "relative", is_flag=True,
+              help="Data files are beside the header file (not where it says).")
+@click.option("-digits", "digits", type=click.IntRange(1, 17), default=6, show_default=True,
+              help="Significant digits of the values: 6 as ESyS's dump2vtk writes them; 17 "
+                   "keeps all the snapshot has.")
+def dump2vtk_cmd(prefix, out, steps, rot, t0, unwrap, xbond_dist, relative, digits):
+    """ESyS-Particle's dump2vtk: CheckPointer snapshot files (written by ESyS or by
+    `dembatch esys`) to VTK files for ParaView, OUT<frame>.vtu and OUT.pvd.
+
+    \b
+    dembatch dump2vtk -i snapshot -o vtk_snaps_ -rot -t 0 251 1000
+    """
+    from dembatch.vtk import VtkError, dump2vtk
+    first, n, incr = steps
+    try:
+        dump2vtk(prefix, out, first, n, incr, rot=rot, t0=t0, digits=digits, unwrap=unwrap,
+                 relative=relative, xbond_dist=xbond_dist, echo=click.echo)
+    except VtkError as exc:
+        _fail(str(exc), 2)
+
+
 if __name__ == "__main__":
     main()
