@@ -193,3 +193,32 @@ def test_kill9_and_resume_give_the_same_snapshots(tmp_path):
         range(0, 6001, 250))
     last = SnapshotReader(ref / "job1" / "snapshots.h5").snapshot(6000)
     assert (last["bond_broken"] >= 0).any()
+
+
+@pytest.mark.slow
+@pytest.mark.mpi
+def test_two_rank_job_snapshots_agree_with_one_rank(tmp_path):
+    readers = []
+    for ranks in (1, 2):
+        exp = tmp_path / f"r{ranks}"
+        exp.mkdir()
+        (exp / "experiment.toml").write_text(TINY.replace('"time.steps" = 6000',
+                                                          '"time.steps" = 3000').replace(
+            "[run]\n", f"[run]\nranks = {ranks}\n"))
+        root = tmp_path / f"jobs{ranks}"
+        r = cli("submit", str(exp), root=root)
+        assert r.returncode == 0, r.stdout + r.stderr
+        assert state(root / "job1")["ranks"] == ranks
+        readers.append(SnapshotReader(root / "job1" / "snapshots.h5"))
+    one, two = readers
+    assert one.steps.tolist() == two.steps.tolist() == list(range(0, 3001, 250))
+    for s in one.steps:
+        a, b = one.snapshot(s), two.snapshot(s)
+        assert a.keys() == b.keys()
+        for k, v in a.items():
+            if isinstance(v, np.ndarray) and v.dtype.kind in "iu":
+                assert np.array_equal(v, b[k]), (s, k)       # ids, tags, bonds, broken steps
+            elif isinstance(v, np.ndarray):
+                scale = max(np.abs(v).max(), 1e-300)
+                assert np.abs(v - b[k]).max() / scale < 1e-8, (s, k)
+    assert (one.snapshot(3000)["bond_broken"] >= 0).sum() > 0
