@@ -110,7 +110,9 @@ def test_metrics_known_answers(tmp_path):
     E0, eps_peak = 2.0e4, 0.01
     row = analysis.analyse_job(make_job(tmp_path, "job1", E0=E0, eps_peak=eps_peak))
     m = row["metrics"]
-    assert row["status"] == "done" and row["note"] is None
+    # no snapshots.h5 (a synthetic job): no fragments, and a note saying how to get them
+    assert row["status"] == "done" and "snapshot_every" in row["note"]
+    assert m["n_fragments"] is None and m["largest_fragment_fraction"] is None
     assert m["youngs_modulus"] == pytest.approx(E0, rel=1e-9)
     assert m["ucs"] == pytest.approx(E0 * eps_peak, rel=1e-12)
     assert m["strain_at_peak"] == pytest.approx(eps_peak, rel=1e-12)
@@ -206,7 +208,8 @@ def test_analyse_experiment_writes_everything(tmp_path):
     rows = _read_csv(out / "results.csv")
     assert [r["job_id"] for r in rows] == ["job1", "job2", "job3", "job4"]
     expected_cols = ["job_id", "bond.cohesion", "packing.seed", "ucs", "youngs_modulus",
-                     "strain_at_peak", "bonds_broken_at_peak", "bonds_broken_end", "status",
+                     "strain_at_peak", "bonds_broken_at_peak", "bonds_broken_end",
+                     "n_fragments", "largest_fragment_fraction", "status",
                      "hash", "dembatch_version", "git_commit", "steps", "ranks", "window",
                      "settings", "note"]
     assert list(rows[0])[:len(expected_cols)] == expected_cols
@@ -217,6 +220,8 @@ def test_analyse_experiment_writes_everything(tmp_path):
     assert r3["status"] == "done" and r3["hash"] == "hash-job3" and r3["window"] == "0.1-0.5"
     assert r3["ranks"] == "1" and r3["git_commit"] == "abc123"
     assert r3["settings"] == "window=[0.1, 0.5]"
+    assert r3["n_fragments"] == "" and r3["largest_fragment_fraction"] == ""
+    assert "snapshot_every" in r3["note"]
 
     summary = _read_csv(out / "summary.csv")
     assert len(summary) == 2

@@ -7,7 +7,13 @@ Setting (an experiment's ``[analysis]`` table, or ``dembatch analyse --window lo
   on, as fractions of the UCS (0 <= lo < hi <= 1)
 
 results.csv columns: ucs, youngs_modulus, strain_at_peak, bonds_broken_at_peak,
-bonds_broken_end (all summarised; all but the last plotted); curves: stress_strain.png.
+bonds_broken_end (all summarised; all but the last plotted), then n_fragments and
+largest_fragment_fraction (the fragments - particles still bonded together - at the job's last
+snapshot, and the heaviest one's share of the mass; dembatch/analysis/fracture.py); curves:
+stress_strain.png and cracks_strain.png (broken bonds against strain); per job, in
+``jobs/<job_id>/``: fragment_sizes.png (fragment-size distribution) and crack_map.png (broken
+bonds at the end in the x-y and z-y projections, coloured by breaking time). A job without
+snapshots (``[run] snapshot_every = 0``) gets empty fragment cells and a note.
 """
 from __future__ import annotations
 
@@ -17,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from dembatch.analysis import fracture
 from dembatch.analysis.plots import job_label, new_figure, no_jobs, save_png
 from dembatch.analysis.registry import Analysis, Setting, fraction_window, register
 from dembatch.analysis.series import align, get_series, read_series, wall_rows
@@ -160,7 +167,15 @@ def _job(row: dict, job_dir: Path, params: Mapping, settings: Mapping) -> list:
     metrics = ucs_metrics(strain, stress, bvals[ib, 0], settings["window"])
     row["metrics"] = metrics
     row["curve"] = (strain, stress, steps)
-    return [metrics["youngs_modulus_reason"], metrics["bonds_reason"]]
+    fr, why = fracture.job_fracture(job_dir)
+    row["fracture"] = fr
+    metrics["n_fragments"] = metrics["largest_fragment_fraction"] = None
+    row["cracks_curve"] = None
+    if fr is not None:
+        metrics["n_fragments"] = fr.fragments.n
+        metrics["largest_fragment_fraction"] = fr.fragments.largest_fraction()
+        row["cracks_curve"] = (strain, fracture.cracks_at(fr.cracks, steps))
+    return [metrics["youngs_modulus_reason"], metrics["bonds_reason"], why]
 
 
 def _method(rows: list[dict]) -> str:
@@ -193,11 +208,34 @@ def _steps_strain(strain, stress, steps):
     return steps, strain
 
 
+def _extra(rows: list[dict], varied: list[str], out: Path, experiment: str) -> list[str]:
+    """cracks_strain.png, and per job with snapshots jobs/<id>/fragment_sizes.png and
+    crack_map.png."""
+    fracture.plot_cracks_strain(rows, out / "cracks_strain.png", experiment,
+                                "axial strain (eq. 3.4)")
+    made = 0
+    for r in rows:
+        fr = r.get("fracture")
+        if fr is None:
+            continue
+        d = out / "jobs" / str(r["job_id"])
+        d.mkdir(parents=True, exist_ok=True)
+        fracture.plot_fragment_sizes(fr, d / "fragment_sizes.png", job_label(r))
+        fracture.plot_crack_map(fr, d / "crack_map.png", job_label(r))
+        made += 1
+    if not made:
+        return []
+    return [f"Fragments and cracks from the last snapshot of {made} job(s): "
+            f"jobs/<job_id>/fragment_sizes.png, jobs/<job_id>/crack_map.png; "
+            f"cracks_strain.png."]
+
+
 METRICS = ("ucs", "youngs_modulus", "strain_at_peak", "bonds_broken_at_peak", "bonds_broken_end")
+FRAGMENTS = ("n_fragments", "largest_fragment_fraction")
 
 ANALYSIS = register(Analysis(
     scenario="ucs",
-    columns=METRICS,
+    columns=METRICS + FRAGMENTS,
     summary=METRICS,
     plotted=("ucs", "youngs_modulus", "strain_at_peak", "bonds_broken_at_peak"),
     labels={
@@ -206,6 +244,9 @@ ANALYSIS = register(Analysis(
         "strain_at_peak": "strain at peak",
         "bonds_broken_at_peak": "fraction of bonds broken at peak",
         "bonds_broken_end": "fraction of bonds broken at end",
+        "n_fragments": "fragments at the last snapshot",
+        "largest_fragment_fraction": "largest fragment's share of the mass at the last "
+                                     "snapshot",
     },
     settings=(WINDOW,),
     job=_job,
@@ -213,6 +254,7 @@ ANALYSIS = register(Analysis(
     method=_method,
     curve_file="stress_strain.png",
     plot_curves=_plot_curves,
+    extra=_extra,
     strain=lambda series, params: _steps_strain(*ucs_curve(series, params)),
     strain_label="axial strain (eq. 3.4)",
 ))
