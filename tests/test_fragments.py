@@ -222,3 +222,163 @@ def test_tools_bad_input_one_line(rot, tmp_path):
                                   "-list", str(tmp_path / "l"), "-t", "0", "4", "250"])
     assert r.exit_code == 2 and "snap_t=500_1.txt" in r.output and "step 500" in r.output
     assert not out.exists() and not list(tmp_path.glob("l_t=*"))
+
+
+# --------------------------------------------------------------------------- UCS analysis
+
+def _chain_snapshots(path) -> tuple[int, list[int]]:
+    """snapshots.h5 of test_snapshots' pulled 12-sphere chain; returns (broken bonds, fragment
+    sizes) at the end, counted along the chain."""
+    from test_snapshots import chain
+
+    from engine.snapshots import SnapshotFile
+    sim = chain()
+    snaps = SnapshotFile(path, 50)
+    sim.start()
+    snaps.take(sim)
+    for _ in range(200):
+        sim.step_once()
+        if snaps.due(sim.step, 200):
+            snaps.take(sim)
+    snaps.commit()
+    g = sim.bond_groups[0]
+    intact = {(min(a, b), max(a, b)) for a, b in zip(g.id1.tolist(), g.id2.tolist())}
+    sizes, run = [], 1
+    for k in range(11):
+        if (k, k + 1) in intact:
+            run += 1
+        else:
+            sizes.append(run)
+            run = 1
+    sizes.append(run)
+    return 11 - len(intact), sizes
+
+
+def test_ucs_analysis_fragment_columns_from_snapshots(tmp_path):
+    # the per-job analysis (the figures: test_ucs_analysis_of_a_real_job_with_snapshots)
+    from test_analysis_ucs import make_job
+
+    from dembatch import analysis
+    job = make_job(tmp_path, "job1")
+    broken, sizes = _chain_snapshots(job / "snapshots.h5")
+    assert broken >= 2, "the chain should break"
+    row = analysis.analyse_job(job)
+    m = row["metrics"]
+    assert m["n_fragments"] == len(sizes) == broken + 1
+    assert m["largest_fragment_fraction"] == pytest.approx(max(sizes) / 12, rel=1e-12)
+    assert row["note"] is None
+    fr = row["fracture"]
+    assert fr.cracks.n == broken and fr.step == 200
+    assert fr.cracks.tag.tolist() == [1] * broken   # the bond group's tag
+    strain, n = row["cracks_curve"]
+    assert len(strain) == len(n) and n[0] == 0 and n[-1] == broken
+    row2 = analysis.analyse_job(make_job(tmp_path, "job2"))      # no snapshots.h5
+    assert row2["metrics"]["n_fragments"] is None and row2["cracks_curve"] is None
+    assert "snapshot_every" in row2["note"] and row2["metrics"]["ucs"] > 0
+
+
+def _csv(path):
+    import csv
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+TINY_UCS = """
+[experiment]
+name = "frag"
+scenario = "ucs"
+[parameters]
+"sample.width" = 3.0
+"sample.height" = 6.0
+"sample.depth" = 3.0
+"packing.min_radius" = 0.3
+"packing.max_radius" = 0.6
+"packing.max_insert_fails" = 300
+"walls.speed" = 2.0
+"walls.ramp_steps" = 200
+"time.dt" = 2e-6
+"time.steps" = 3000
+"time.save_every" = 10
+"bond.cohesion" = 20.0
+[run]
+checkpoint_every = 1000
+snapshot_every = 500
+"""
+
+
+@pytest.mark.slow
+def test_ucs_analysis_of_a_real_job_with_snapshots(tmp_path):
+    from helpers import cli, series
+
+    from engine.snapshots import SnapshotReader
+    exp = tmp_path / "frag"
+    exp.mkdir()
+    (exp / "experiment.toml").write_text(TINY_UCS)
+    root = tmp_path / "jobs"
+    assert cli("submit", str(exp), "--scheduler", "none", root=root).returncode == 0
+    r = cli("run", "job1", root=root)
+    assert r.returncode == 0, r.stderr
+    # a copy without snapshots: empty cells and a note, not a failure
+    shutil.copytree(root / "job1", root / "job2")
+    spec = (root / "job2" / "spec.json")
+    spec.write_text(spec.read_text().replace('"job1"', '"job2"'))
+    (root / "job2" / "snapshots.h5").unlink()
+    r = cli("analyse", "frag", root=root)
+    assert r.returncode == 0, r.stderr
+    out = root / "analysis" / "frag"
+    rows = {x["job_id"]: x for x in _csv(out / "results.csv")}
+    assert rows["job2"]["n_fragments"] == "" and "snapshot_every" in rows["job2"]["note"]
+    # independent check on the last snapshot: union-find over the intact bonds
+    rd = SnapshotReader(root / "job1" / "snapshots.h5")
+    assert rd.steps.tolist() == [0, 500, 1000, 1500, 2000, 2500, 3000]
+    s = rd.snapshot(3000)
+    parent = {int(i): int(i) for i in s["id"]}
+
+    def find(a):
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+    for a, b, k in zip(s["bond_id1"], s["bond_id2"], s["bond_broken"]):
+        if k < 0:
+            parent[find(int(a))] = find(int(b))
+    roots = {}
+    for i, m in zip(s["id"], s["mass"]):
+        roots[find(int(i))] = roots.get(find(int(i)), 0.0) + float(m)
+    r1 = rows["job1"]
+    assert int(r1["n_fragments"]) == len(roots) > 1
+    assert float(r1["largest_fragment_fraction"]) == pytest.approx(
+        max(roots.values()) / sum(roots.values()), rel=1e-12)
+    # the cracks against strain agree with the bond_count series at every saved step
+    from dembatch.analysis.fracture import cracks_at, job_fracture
+    fr, _ = job_fracture(root / "job1")
+    steps, counts = series(root / "job1")["bond_count"]
+    assert np.array_equal(cracks_at(fr.cracks, steps), counts[0, 0] - counts[:, 0])
+    assert float(r1["bonds_broken_end"]) == pytest.approx(fr.cracks.n / fr.n_bonds, rel=1e-12)
+    for f in ("cracks_strain.png", "jobs/job1/crack_map.png", "jobs/job1/fragment_sizes.png"):
+        assert (out / f).read_bytes().startswith(b"\x89PNG"), f
+
+
+@pytest.mark.slow
+def test_tools_on_snapshots_written_by_dembatch_esys(tmp_path):
+    # the nrot_crush script run by `dembatch esys` (to step 800, where its trajectory still
+    # agrees with ESyS's to the 6 digits the tools print): the same cracks as ESyS's tools
+    # found on ESyS's own snapshots, and grainextract reads them
+    from helpers import cli
+    script = (DATA / "nrot_crush" / "script.py").read_text().replace("N = 2000", "N = 800")
+    (tmp_path / "script.py").write_text(script)
+    r = cli("esys", "script.py", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    r = cli("fracextract", "-i", "snap", "-o", "fe.txt", "-t", "0", "5", "200", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    theirs = [ln for ln in _esys("nrot_crush", "fe.txt").splitlines()
+              if int(ln.split()[4]) <= 800]
+    ours = (tmp_path / "fe.txt").read_text().splitlines()
+    assert len(ours) == len(theirs) == 77
+    a, b = _numbers("\n".join(ours)), _numbers("\n".join(theirs))
+    assert np.array_equal(a[:, [4, 8, 9]], b[:, [4, 8, 9]])      # steps and ids
+    assert np.allclose(a, b, rtol=2e-5, atol=2e-5)               # 6 printed digits
+    r = cli("grainextract", "-i", "snap_t=800_0.txt", "-oc", "oc.txt", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    counts = _numbers((tmp_path / "oc.txt").read_text())
+    assert counts[:, 1].sum() == 126
