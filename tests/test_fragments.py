@@ -222,6 +222,10 @@ def test_tools_bad_input_one_line(rot, tmp_path):
                                   "-list", str(tmp_path / "l"), "-t", "0", "4", "250"])
     assert r.exit_code == 2 and "snap_t=500_1.txt" in r.output and "step 500" in r.output
     assert not out.exists() and not list(tmp_path.glob("l_t=*"))
+    r = CliRunner().invoke(main, ["grainextract", "-i", str(d / "snap_t=500_0.txt"), "-oc",
+                                  str(out)])
+    assert r.exit_code == 2 and "snap_t=500_1.txt" in r.output and "step 500" in r.output
+    assert len(r.output.strip().splitlines()) == 1 and not out.exists()
 
 
 # --------------------------------------------------------------------------- UCS analysis

@@ -47,11 +47,11 @@ def job_fracture(job_dir) -> tuple[JobFracture | None, str | None]:
         return None, NO_SNAPSHOTS
     try:
         r = SnapshotReader(path)
-    except SnapshotError as exc:
-        return None, f"snapshots unreadable: {exc}"
-    if len(r.steps) == 0:
-        return None, f"{FILENAME} holds no snapshot"
-    s = r.snapshot(int(r.steps[-1]))
+        if len(r.steps) == 0:
+            return None, f"{FILENAME} holds no snapshot: no fragments or cracks"
+        s = r.snapshot(int(r.steps[-1]))
+    except (SnapshotError, OSError, KeyError) as exc:
+        return None, f"snapshots unreadable, no fragments or cracks: {exc}"
     pairs = np.stack([s["bond_id1"], s["bond_id2"]], axis=1).reshape(-1, 2)
     broken = np.asarray(s["bond_broken"], dtype=np.int64)
     frag = find_fragments(s["id"], pairs, masses=s["mass"], radii=s["rad"], broken=broken)

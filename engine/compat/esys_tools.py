@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -100,6 +101,9 @@ def _data_files(header: str) -> tuple[int, list[str]]:
 
 def read_frame(header: str, step: int | None = None) -> Frame:
     """Read the header ``header`` (``<prefix>_t=<t>_0.txt``) and every data file it names."""
+    if step is None:
+        m = re.search(r"_t=(\d+)_0\.txt$", str(header))
+        step = int(m.group(1)) if m else None
     version, files = _data_files(header)
     if version not in (2, 3):
         raise ValueError(f"{header}: checkpoint version {version} not supported (ESyS 2.3.5 "
