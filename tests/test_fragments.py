@@ -361,6 +361,15 @@ def test_ucs_analysis_of_a_real_job_with_snapshots(tmp_path):
     assert float(r1["bonds_broken_end"]) == pytest.approx(fr.cracks.n / fr.n_bonds, rel=1e-12)
     for f in ("cracks_strain.png", "jobs/job1/crack_map.png", "jobs/job1/fragment_sizes.png"):
         assert (out / f).read_bytes().startswith(b"\x89PNG"), f
+    hist = _csv(out / "jobs" / "job1" / "fragments_history.csv")
+    assert [int(h["step"]) for h in hist] == rd.steps.tolist()
+    assert int(hist[-1]["n_fragments"]) == len(roots) and hist[0]["n_fragments"] == "1"
+    assert int(hist[-1]["cracks"]) == fr.cracks.n
+    frags = _csv(out / "jobs" / "job1" / "fragments.csv")
+    assert sum(int(x["particles"]) for x in frags) == len(s["id"]) and len(frags) == len(roots)
+    assert len(_csv(out / "jobs" / "job1" / "cracks.csv")) == fr.cracks.n
+    assert (out / "jobs" / "job1" / "cracks.vtu").read_text().count("\n") > fr.cracks.n
+    assert not (out / "jobs" / "job2").exists()
 
 
 @pytest.mark.slow

@@ -8,6 +8,10 @@ docs/snapshot-format.md), for the scenario analyses (ucs): the numbers and the f
 - :func:`cracks_at` - the number of cracks at given steps (from the breaking steps: every
   bond broken at a step <= s)
 - :func:`plot_fragment_sizes`, :func:`plot_crack_map`, :func:`plot_cracks_strain` - figures
+- :func:`write_tables` - per job: fragments.csv (the fragments at the last snapshot),
+  fragments_history.csv (per snapshot: fragments, largest fraction, cracks), cracks.csv and
+  cracks.vtu (ESyS fracextract's .vtu layout: points with time, radius = size, distance,
+  normal, tag)
 """
 from __future__ import annotations
 
@@ -34,6 +38,7 @@ class JobFracture:
     dt: float
     n_bonds: int        # every bond listed (intact + broken)
     pos: np.ndarray     # final particle positions (context for the crack map)
+    history: list       # per snapshot: (step, time, n_fragments, largest_fraction, n_cracks)
 
 
 def job_fracture(job_dir) -> tuple[JobFracture | None, str | None]:
@@ -49,7 +54,13 @@ def job_fracture(job_dir) -> tuple[JobFracture | None, str | None]:
         r = SnapshotReader(path)
         if len(r.steps) == 0:
             return None, f"{FILENAME} holds no snapshot: no fragments or cracks"
-        s = r.snapshot(int(r.steps[-1]))
+        history = []
+        for step in r.steps:
+            s = r.snapshot(int(step))
+            pairs = np.stack([s["bond_id1"], s["bond_id2"]], axis=1).reshape(-1, 2)
+            f = find_fragments(s["id"], pairs, masses=s["mass"], broken=s["bond_broken"])
+            history.append((s["step"], s["time"], f.n, f.largest_fraction(),
+                            int((s["bond_broken"] >= 0).sum())))
     except (SnapshotError, OSError, KeyError) as exc:
         return None, f"snapshots unreadable, no fragments or cracks: {exc}"
     pairs = np.stack([s["bond_id1"], s["bond_id2"]], axis=1).reshape(-1, 2)
@@ -60,7 +71,8 @@ def job_fracture(job_dir) -> tuple[JobFracture | None, str | None]:
     cr = find_cracks(s["id"], s["pos"], s["rad"], pairs, broken, btag)
     dt = float(r.attrs.get("dt", np.nan))
     return JobFracture(step=s["step"], time=s["time"], fragments=frag, cracks=cr, dt=dt,
-                       n_bonds=int(pairs.shape[0]), pos=np.asarray(s["pos"])), None
+                       n_bonds=int(pairs.shape[0]), pos=np.asarray(s["pos"]),
+                       history=history), None
 
 
 def cracks_at(cracks, steps) -> np.ndarray:
@@ -149,3 +161,28 @@ def plot_cracks_strain(rows: list[dict], path: Path, experiment: str, strain_lab
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
     save_png(fig, path)
+
+
+def write_tables(fr: JobFracture, d: Path) -> None:
+    """fragments.csv, fragments_history.csv, cracks.csv and cracks.vtu into directory ``d``."""
+    from dembatch.analysis.report import csv_text
+    from engine.compat.esys_tools import cracks_vtu
+    from jobs.jobdir import write_text_atomic
+
+    f, c = fr.fragments, fr.cracks
+    centre = f.centre(fr.pos)
+    write_text_atomic(d / "fragments.csv", csv_text(
+        ["fragment", "particles", "mass", "volume", "x", "y", "z"],
+        ([k, int(f.count[k]), float(f.mass[k]), float(f.volume[k]), *map(float, centre[k])]
+         for k in range(f.n))))
+    write_text_atomic(d / "fragments_history.csv", csv_text(
+        ["step", "time", "n_fragments", "largest_fragment_fraction", "cracks"],
+        ([int(a), float(b), int(n), float(x), int(k)] for a, b, n, x, k in fr.history)))
+    t = c.step * fr.dt
+    write_text_atomic(d / "cracks.csv", csv_text(
+        ["x", "y", "z", "nx", "ny", "nz", "size", "distance", "step", "time", "id1", "id2",
+         "tag"],
+        ([*map(float, c.position[k]), *map(float, c.normal[k]), float(c.size[k]),
+          float(c.distance[k]), int(c.step[k]), float(t[k]), int(c.id1[k]), int(c.id2[k]),
+          int(c.tag[k])] for k in range(c.n))))
+    write_text_atomic(d / "cracks.vtu", cracks_vtu(c))

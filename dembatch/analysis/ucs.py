@@ -12,7 +12,8 @@ largest_fragment_fraction (the fragments - particles still bonded together - at 
 snapshot, and the heaviest one's share of the mass; dembatch/analysis/fracture.py); curves:
 stress_strain.png and cracks_strain.png (broken bonds against strain); per job, in
 ``jobs/<job_id>/``: fragment_sizes.png (fragment-size distribution) and crack_map.png (broken
-bonds at the end in the x-y and z-y projections, coloured by breaking time). A job without
+bonds at the end in the x-y and z-y projections, coloured by breaking time), fragments.csv,
+fragments_history.csv, cracks.csv and cracks.vtu (fracture.write_tables). A job without
 snapshots (``[run] snapshot_every = 0``) gets empty fragment cells and a note.
 """
 from __future__ import annotations
@@ -222,11 +223,13 @@ def _extra(rows: list[dict], varied: list[str], out: Path, experiment: str) -> l
         d.mkdir(parents=True, exist_ok=True)
         fracture.plot_fragment_sizes(fr, d / "fragment_sizes.png", job_label(r))
         fracture.plot_crack_map(fr, d / "crack_map.png", job_label(r))
+        fracture.write_tables(fr, d)
         made += 1
     if not made:
         return []
-    return [f"Fragments and cracks from the last snapshot of {made} job(s): "
-            f"jobs/<job_id>/fragment_sizes.png, jobs/<job_id>/crack_map.png; "
+    return [f"Fragments and cracks from the snapshots of {made} job(s): in jobs/<job_id>/, "
+            f"fragment_sizes.png, crack_map.png, fragments.csv (at the last snapshot), "
+            f"fragments_history.csv (per snapshot), cracks.csv and cracks.vtu (ParaView); "
             f"cracks_strain.png."]
 
 
