@@ -18,8 +18,11 @@ Differences from the 2.3.5 tools, on purpose:
   to the working directory).
 - A missing header or data file is an error naming the step (the tools read nothing and write
   empty output).
-- fracextract without ``-rot`` on RotSphere files (29 fields a particle) would misread them;
-  here that is an error saying to give ``-rot`` (and ``-rot`` on NRotSphere files likewise).
+- fracextract without ``-rot`` on RotSphere files (29 fields a particle) misreads them
+  (measured: 1 particle, no bonds, empty output); here that is an error saying to give
+  ``-rot`` (and ``-rot`` on NRotSphere files likewise).
+- grainextract reads every particle line as a RotSphere line and so misreads NRotSphere
+  snapshots (measured: 4 particles of 126, no bonds); here both are read.
 
 Kept as the tools do: grainextract reads every ``Bonded``/``RotBonded`` group; fracextract
 without ``-rot`` only the first group and only if it is ``Bonded``, with ``-rot`` every
