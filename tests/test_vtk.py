@@ -235,3 +235,9 @@ def test_vtk_of_a_real_job_has_the_jobs_state(tmp_path, read_vtu):
     assert v["point"]["broken bonds"].sum() == 2 * g.broken_step.shape[0]
     with h5py.File(job / "snapshots.h5") as f:
         assert f["step"][()].tolist() == list(range(0, 2001, 250))
+
+
+@pytest.mark.parametrize("cmd", ["vtk", "dump2vtk"])
+def test_help(cmd):
+    r = CliRunner().invoke(main, [cmd, "--help"])
+    assert r.exit_code == 0 and "Usage" in r.output
