@@ -151,10 +151,13 @@ def _write_index(f) -> None:
     steps = sorted(int(k) for k in f["snap"]) if "snap" in f else []
     times = [float(f[group_name(s)].attrs["time"]) for s in steps]
     for name, data, dtype in (("step", steps, np.int64), ("time", times, np.float64)):
-        if name in f:
-            del f[name]
-        f.create_dataset(name, data=np.asarray(data, dtype), maxshape=(None,),
-                         chunks=(1024,), track_times=False)
+        data = np.asarray(data, dtype)
+        if name in f:                   # resized in place (a deleted dataset's space is lost)
+            f[name].resize(data.shape)
+            f[name][...] = data
+        else:
+            f.create_dataset(name, data=data, maxshape=(None,), chunks=(1024,),
+                             track_times=False)
 
 
 class SnapshotFile:
