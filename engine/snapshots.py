@@ -103,11 +103,14 @@ def capture(sim) -> dict:
         out["angvel"] = p.angvel[order].copy()
         out["quat"] = p.quat[order].copy()
     id1, id2, grp, brk = [], [], [], []
+    none = np.zeros(0, np.int64)
     for k, g in enumerate(sim.bond_groups):
-        id1 += [g.id1, g.broken_id1]
-        id2 += [g.id2, g.broken_id2]
-        grp += [np.full(g.n + g.broken_step.shape[0], k, np.int16)]
-        brk += [np.full(g.n, -1, np.int64), g.broken_step]
+        # (a plug-in bond group without a broken-bond log lists its intact bonds only)
+        b1, b2, bs = (getattr(g, f, none) for f in ("broken_id1", "broken_id2", "broken_step"))
+        id1 += [g.id1, b1]
+        id2 += [g.id2, b2]
+        grp += [np.full(g.id1.shape[0] + bs.shape[0], k, np.int16)]
+        brk += [np.full(g.id1.shape[0], -1, np.int64), bs]
     if id1:
         a1, a2 = np.concatenate(id1), np.concatenate(id2)
         g_, b_ = np.concatenate(grp), np.concatenate(brk)
@@ -121,8 +124,8 @@ def capture(sim) -> dict:
 
 
 def _bond_groups_json(sim) -> str:
-    return json.dumps([{"name": g.name, "law": type(g.prms).__name__, "tag": int(g.prms.tag)}
-                       for g in sim.bond_groups])
+    return json.dumps([{"name": g.name, "law": type(g.prms).__name__,
+                        "tag": int(getattr(g.prms, "tag", -1))} for g in sim.bond_groups])
 
 
 def _write_array(group, name, data) -> None:
