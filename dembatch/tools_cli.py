@@ -11,7 +11,7 @@ import click
 
 __all__ = ["fracextract_cmd", "grainextract_cmd"]
 
-_ESYS_ONLY_GRAIN = ("-vtk", "-avtk", "-fvtk", "-diff", "-rmass", "-rmf", "-rmft", "-minmass",
+_ESYS_ONLY_GRAIN = ("-fvtk", "-diff", "-rmass", "-rmf", "-rmft", "-minmass",
                     "-fv", "-profile", "-mprofile", "-grid", "-matrix", "-crossxy", "-crossxz",
                     "-crossyz", "-ppm", "-abrasion", "-rotlist", "-geo")
 _ESYS_ONLY_FRAC = ("-dist", "-pl")
@@ -62,6 +62,11 @@ def _write_all(outputs: list[tuple[str, str]]) -> None:
               help="Sieve distribution: grains and mass passing each diameter (FILE.p).")
 @click.option("-p", "perc", type=float, default=None, metavar="PERC",
               help="Print the sieve diameter at the PERC-th mass percentile.")
+@click.option("-vtk", "vtk", nargs=2, type=(str, float), default=None, metavar="BASE MINMASS",
+              help="Each grain of mass > MINMASS as BASE.<k>.xml (VTK XML, particles as "
+                   "points with their radius).")
+@click.option("-avtk", "avtk", metavar="FILE", default=None,
+              help="All particles as one VTK XML file with radius and grainmass.")
 @click.option("-tag", "mintag", type=int, default=None, metavar="MINTAG",
               help="Ignore particles with tag < MINTAG.")
 @click.option("-tagrange", "tagrange", nargs=2, type=int, default=None,
@@ -69,8 +74,8 @@ def _write_all(outputs: list[tuple[str, str]]) -> None:
 @click.option("-btag", "btag", type=int, default=-1, metavar="TAG",
               help="Only bonds with tag TAG.")
 @click.pass_context
-def grainextract_cmd(ctx, infile, oc, om, idlist, ocp, dm, dd, dc, ds, perc, mintag, tagrange,
-                     btag):
+def grainextract_cmd(ctx, infile, oc, om, idlist, ocp, dm, dd, dc, ds, perc, vtk, avtk, mintag,
+                     tagrange, btag):
     """Fragments (grains: particles still bonded together) of one snapshot, as ESyS's
     grainextract. Grains are numbered from 0 in the order of their smallest particle id."""
     from engine.compat import esys_tools as T
@@ -107,6 +112,13 @@ def grainextract_cmd(ctx, infile, oc, om, idlist, ocp, dm, dd, dc, ds, perc, min
         out.append((idlist, T.list_text(fr)))
     if ocp:
         out.append((ocp, T.centres_text(fr, pos)))
+    if vtk or avtk:
+        rad = T.selected_radii(frame, lo, hi)
+    if vtk:
+        out += [(f"{vtk[0]}.{k}.xml", text)
+                for k, text in enumerate(T.grains_vtu(fr, pos, rad, vtk[1]))]
+    if avtk:
+        out.append((avtk, T.all_grains_vtu(fr, pos, rad)))
     _write_all(out)
     click.echo(f"{fr.n} components found")
     if perc is not None:

@@ -128,6 +128,17 @@ def test_grainextract_matches_esys(rot, tmp_path):
     _same(Path(f"{d}b").read_text(), _esys("rot_crush", "ge_oc_btag3_3000.txt"))
 
 
+def test_grainextract_vtk_matches_esys(rot, tmp_path):
+    r = _run(["grainextract", "-i", str(rot / "snap_t=3000_0.txt"), "-vtk",
+              str(tmp_path / "ge_grain"), "0.1", "-avtk", str(tmp_path / "all.vtu")], rot)
+    assert r.exit_code == 0, r.output
+    theirs = sorted(p.name[:-3] for p in (DATA / "rot_crush" / "esys_output").glob("ge_grain.*"))
+    assert sorted(p.name for p in tmp_path.glob("ge_grain.*")) == theirs and len(theirs) == 13
+    for name in theirs:
+        assert (tmp_path / name).read_text() == _esys("rot_crush", name), name
+    assert (tmp_path / "all.vtu").read_text() == _esys("rot_crush", "ge_all_3000.vtu")
+
+
 def test_grainextract_full_precision_agrees(rot):
     # our masses at full precision, rounded as ESyS prints them, are ESyS's numbers
     fr, pos = T.grainextract_fragments(T.read_frame(str(rot / "snap_t=3000_0.txt")))

@@ -151,6 +151,14 @@ def grainextract_fragments(frame: Frame, mintag: int = -1, maxtag: int = 2**31 -
     return fr, frame.pos[keep]
 
 
+def selected_radii(frame: Frame, mintag: int = -1, maxtag: int = 2**31 - 1) -> np.ndarray:
+    """The radii of grainextract_fragments' particles (same rows)."""
+    sel = (frame.tag >= mintag) & (frame.tag <= maxtag)
+    ids = frame.id[sel]
+    _, last = np.unique(ids[::-1], return_index=True)
+    return frame.rad[np.flatnonzero(sel)[::-1][last]]
+
+
 def counts_text(fr: Fragments) -> str:
     return "".join(f"{i} {c}\n" for i, c in enumerate(fr.count))
 
@@ -167,6 +175,48 @@ def list_text(fr: Fragments) -> str:
 def centres_text(fr: Fragments, pos: np.ndarray) -> str:
     c = fr.centre(pos)
     return "".join(f"{i} {_vec(c[i])}\n" for i in range(fr.n) if fr.mass[i] > 0)
+
+
+_VTU_HEAD = ('<VTKFile type="UnstructuredGrid" version="0.1">\n<UnstructuredGrid>\n'
+             '<Piece NumberOfPoints="{n}" NumberOfCells="0">\n<Points>\n'
+             '<DataArray NumberOfComponents="3" type="Float64" format="ascii">\n')
+_VTU_TAIL = ('</DataArray>\n</PointData>\n<Cells>\n<DataArray type="Int32" '
+             'NumberOfComponents="1" Name="connectivity" format="ascii">\n</DataArray>\n'
+             '<DataArray type="UInt8" NumberOfComponents="1" Name="types" format="ascii">\n'
+             '</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n')
+
+
+def _grain_vtu(pos, rad, grainmass=None) -> str:
+    out = [_VTU_HEAD.format(n=len(rad))]
+    out += [_vec(p) + "\n" for p in pos]
+    out.append('</DataArray>\n</Points>\n<PointData Scalars="radius">\n'
+               '<DataArray type="Float64" Name="radius" NumberOfComponents="1" '
+               'format="ascii">\n')
+    out += [g6(r) + "\n" for r in rad]
+    if grainmass is not None:
+        out.append('</DataArray>\n<DataArray type="Float64" Name="grainmass" '
+                   'NumberOfComponents="1" format="ascii">\n')
+        out += [g6(m) + "\n" for m in grainmass]
+    out.append(_VTU_TAIL)
+    return "".join(out)
+
+
+def all_grains_vtu(fr: Fragments, pos, rad) -> str:
+    """grainextract -avtk: every particle (ids ascending) as a point with its radius and its
+    grain's mass (``grainmass``), no cells (ASCII VTK XML, the tool's layout)."""
+    order = np.argsort(fr.ids, kind="stable")
+    return _grain_vtu(np.asarray(pos)[order], np.asarray(rad)[order],
+                      fr.mass[fr.label[order]])
+
+
+def grains_vtu(fr: Fragments, pos, rad, min_mass: float) -> list[str]:
+    """grainextract -vtk BASE MINMASS: one file (``BASE.<k>.xml``, k = 0, 1, ...) per grain of
+    mass > MINMASS, in grain order: its particles (ids ascending) with their radii."""
+    order = np.argsort(fr.ids, kind="stable")
+    pos, rad = np.asarray(pos)[order], np.asarray(rad)[order]
+    lab = fr.label[order]
+    return [_grain_vtu(pos[lab == g], rad[lab == g]) for g in range(fr.n)
+            if fr.mass[g] > min_mass]
 
 
 def _powf(base: float, i: int) -> float:
