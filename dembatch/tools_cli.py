@@ -14,7 +14,7 @@ __all__ = ["fracextract_cmd", "grainextract_cmd"]
 _ESYS_ONLY_GRAIN = ("-fvtk", "-diff", "-rmass", "-rmf", "-rmft", "-minmass",
                     "-fv", "-profile", "-mprofile", "-grid", "-matrix", "-crossxy", "-crossxz",
                     "-crossyz", "-ppm", "-abrasion", "-rotlist", "-geo")
-_ESYS_ONLY_FRAC = ("-dist", "-pl")
+_ESYS_ONLY_FRAC = ("-pl",)
 _CTX = {"ignore_unknown_options": True, "allow_extra_args": True,
         "help_option_names": ["-h", "--help"]}
 
@@ -149,8 +149,12 @@ def grainextract_cmd(ctx, infile, oc, om, idlist, ocp, dm, dd, dc, ds, perc, vtk
 @click.option("-prof", "prof", nargs=4, type=(str, float, float, int), default=None,
               metavar="FILE YMIN YMAX NBIN",
               help="Instead of -o: 'y sum(size^2)' per y bin of the cracks.")
+@click.option("-dist", "dist", nargs=4, type=(str, float, float, int), default=None,
+              metavar="FILE DMIN DMAX NBIN",
+              help="Instead of -o: distribution of the distances between the cracks of the "
+                   "last snapshot ('bin_centre fraction').")
 @click.pass_context
-def fracextract_cmd(ctx, prefix, output, times, rot, ip, vtk, tag, t0, listbase, prof):
+def fracextract_cmd(ctx, prefix, output, times, rot, ip, vtk, tag, t0, listbase, prof, dist):
     """Broken bonds (cracks) between consecutive snapshots, as ESyS's fracextract: position
     (the point dividing the centre line r1 : r2), size (r1 + r2) / 2, the step of the snapshot
     where the bond is first missing, the unit normal between the centres and the two ids."""
@@ -164,8 +168,11 @@ def fracextract_cmd(ctx, prefix, output, times, rot, ip, vtk, tag, t0, listbase,
     if prof is not None and (prof[3] < 1 or not prof[2] > prof[1]):
         _fail(f"fracextract: -prof needs YMAX > YMIN and NBIN >= 1, got {prof[1]:g} "
               f"{prof[2]:g} {prof[3]}")
-    if output is None and prof is None:
-        _fail("fracextract: give -o OUTPUT (or -prof)")
+    if dist is not None and (dist[3] < 1 or not dist[2] > dist[1]):
+        _fail(f"fracextract: -dist needs DMAX > DMIN and NBIN >= 1, got {dist[1]:g} "
+              f"{dist[2]:g} {dist[3]}")
+    if output is None and prof is None and dist is None:
+        _fail("fracextract: give -o OUTPUT (or -prof, -dist)")
     lists = []
 
     def on_frame(s, so_far):
@@ -177,6 +184,11 @@ def fracextract_cmd(ctx, prefix, output, times, rot, ip, vtk, tag, t0, listbase,
                                on_frame=on_frame)
     except (OSError, ValueError) as exc:
         _fail(f"fracextract: {exc}")
+    if dist is not None:       # ESyS: -dist writes only the distribution
+        last = T.select_step(cracks, first + (n - 1) * step)
+        _write_all([(dist[0], T.distance_dist_text(last, dist[1], dist[2], dist[3]))])
+        click.echo(f"{last.n} broken bonds in the last snapshot")
+        return
     if prof is not None:
         out = [(prof[0], T.profile_text(cracks, prof[1], prof[2], prof[3]))]
     elif vtk:

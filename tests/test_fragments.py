@@ -168,7 +168,7 @@ def test_fracextract_matches_esys(case, args, ref, rot, nrot, tmp_path):
         _same(out.read_text(), theirs)
 
 
-def test_fracextract_list_and_profile_match_esys(nrot, tmp_path):
+def test_fracextract_list_profile_dist_match_esys(nrot, rot, tmp_path):
     r = _run(["fracextract", "-i", str(nrot / "snap"), "-o", str(tmp_path / "x"), "-list",
               str(tmp_path / "l"), "-t", "0", "6", "200"], nrot)
     assert r.exit_code == 0, r.output
@@ -180,6 +180,12 @@ def test_fracextract_list_and_profile_match_esys(nrot, tmp_path):
               "6", "-t", "0", "11", "200"], nrot)
     assert r.exit_code == 0, r.output
     _same((tmp_path / "p").read_text(), _esys("nrot_crush", "fe_prof.txt"))
+    for case, d, t in (("nrot_crush", nrot, ["-t", "0", "11", "200"]),
+                       ("rot_crush", rot, ["-rot", "-t", "0", "13", "250"])):
+        r = _run(["fracextract", "-i", str(d / "snap"), "-dist", str(tmp_path / "d"), "0", "6",
+                  "12", *t], d)
+        assert r.exit_code == 0, r.output
+        assert (tmp_path / "d").read_text() == _esys(case, "fe_dist.txt"), case
 
 
 @pytest.mark.slow

@@ -376,6 +376,13 @@ def fracextract(prefix: str, tstart: int, nt: int, dt: int, rot: bool = False,
     return _concat(chunks)
 
 
+def select_step(c: Cracks, step: int) -> Cracks:
+    """The cracks of ``c`` that broke at ``step``."""
+    k = c.step == step
+    return Cracks(*(getattr(c, f)[k] for f in
+                    ("position", "normal", "size", "distance", "step", "id1", "id2", "tag")))
+
+
 def _concat(chunks: list[Cracks]) -> Cracks:
     if not chunks:
         z = np.zeros(0)
@@ -406,6 +413,26 @@ def profile_text(c: Cracks, ymin: float, ymax: float, nbin: int) -> str:
             prof[b] += c.size[k] * c.size[k]
     w = (ymax - ymin) / nbin
     return "".join(f"{g6(ymin + (i + 0.5) * w)} {g6(prof[i])}\n" for i in range(nbin))
+
+
+def distance_dist_text(c: Cracks, dmin: float, dmax: float, nbin: int) -> str:
+    """fracextract -dist: the distribution of the distances between every two cracks of
+    ``c`` (the tool writes it for each snapshot over the same file, so what remains is that of
+    the last snapshot's new cracks): ``bin_centre fraction`` per bin, fraction of all pairs
+    (``-nan`` without a pair, as the tool's 0/0 prints)."""
+    dx = (dmax - dmin) / nbin
+    hist = [0] * nbin
+    total = 0
+    p = c.position
+    for i in range(c.n):
+        for j in range(i + 1, c.n):
+            d = p[j] - p[i]
+            idx = int(math.floor((math.sqrt(float(d @ d)) - dmin) / dx))
+            total += 1
+            if 0 <= idx < nbin:
+                hist[idx] += 1
+    frac = [g6(h / total) if total else "-nan" for h in hist]
+    return "".join(f"{g6(dmin + (i + 0.5) * dx)} {frac[i]}\n" for i in range(nbin))
 
 
 def cracks_vtu(c: Cracks) -> str:
