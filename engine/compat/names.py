@@ -28,7 +28,7 @@ UNSUPPORTED: dict[str, str] = {
         "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
-        "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
+        "NRotShortBondPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         "VWFrictionPrms",
         # interaction-group handles and their id-pair containers

@@ -1,0 +1,63 @@
+"""Small models for the bonded wall and mesh laws (tests/test_mesh_bond_laws.py): a heap of
+NRotSpheres whose bottom layer is bonded to a wall or a mesh that is servoed, pulled and pushed.
+Run as a script it is tests/mpi_driver.py with these models added
+(``mesh_bond_models.py MODEL STEPS OUT.npz ...``)."""
+from __future__ import annotations
+
+import numpy as np
+
+
+def _heap(two_d=False):
+    from engine import Domain, Simulation
+    from engine.geometry import random_box_pack
+    if two_d:
+        pos, rad = random_box_pack((-3, 0, 0), (3, 3, 0), 0.2, 0.4, max_insert_fails=300,
+                                   seed=3, two_d=True)
+    else:
+        pos, rad = random_box_pack((-2, 0, -2), (2, 2.5, 2), 0.25, 0.45, max_insert_fails=300,
+                                   seed=5)
+    dom = Domain((-6, -4, -6), (6, 8, 6), two_d=two_d) if two_d else \
+        Domain((-6, -4, -6), (6, 8, 6))
+    sim = Simulation(dom, 1.2, 0.1, 5e-4, "NRotSphere")
+    tags = np.where(pos[:, 1] - rad < 0.15, 1, 0) + np.where(pos[:, 1] - rad < 0.15, 2 * (
+        np.arange(len(rad)) % 2), 0)          # bottom layer: tags 1 and 3 (both odd)
+    sim.add_particles(pos, rad, tags=tags)
+    return sim
+
+
+def _common(sim, ground=True):
+    from engine import GravityPrms, LinDampingPrms, NRotElasticPrms, NRotElasticWallPrms
+    from engine.savers import Saver, Schedule
+    if ground:
+        sim.add_wall("ground", (0, 0, 0), (0, 1, 0))
+        sim.add_interaction(NRotElasticWallPrms("ground_repel", "ground", 2000.0))
+    sim.add_wall("top", (0, 3.2, 0), (0, -1, 0))
+    sim.add_interaction(NRotElasticWallPrms("top_repel", "top", 2000.0))
+    sim.add_interaction(NRotElasticPrms("contacts", 3000.0, True))
+    sim.add_interaction(GravityPrms("gravity", (0, -9.81, 0)))
+    sim.add_interaction(LinDampingPrms("damping", 0.05, 50))
+    sim.savers.append(Saver("ekin", {"kind": "particle_scalar", "field": "e_kin"},
+                            Schedule(0, 10 ** 9, 10), None))
+    return sim
+
+
+def soft_wall():
+    """The bottom layer bonded to a soft bonded wall (normal not of unit length) that a servo
+    pulls into the ground and sideways while the top wall comes down."""
+    from engine import NRotSoftBondedWallPrms, ServoWallLoader, WallLoader
+    sim = _heap()
+    sim.add_wall("floor", (0, 0, 0), (0, 2, 0))
+    sim.add_interaction(NRotSoftBondedWallPrms("soft", "floor", 300.0, 120.0, 1, 1, True))
+    _common(sim)
+    sim.pre_step.append(ServoWallLoader(sim, "soft", (3.0, -10.0, 1.0), 0, 200))
+    sim.pre_step.append(WallLoader(sim, "top", (0, -0.5, 0), 0, 100))
+    return sim
+
+
+MODELS = {"soft_wall": soft_wall}
+
+
+if __name__ == "__main__":
+    import mpi_driver
+    mpi_driver.EXTRA.update(MODELS)
+    mpi_driver.main()

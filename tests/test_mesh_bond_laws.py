@@ -1,0 +1,98 @@
+"""ESyS 2.3.5's soft bonded wall and bonded / elastic mesh laws beyond the ESyS agreement cases
+(tests/data/esys/k_soft_bonded_wall_*, k_bonded_trimesh_*, k_linmesh_*): parameter checks, a
+heap bonded to a wall or mesh, resumed from a checkpoint in a new process (bit for bit), and on
+two MPI ranks (tests/mesh_bond_models.py)."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import mesh_bond_models
+import numpy as np
+import pytest
+
+from dembatch.schedulers import mpiexec
+from engine.checkpoint import save_checkpoint
+
+HERE = Path(__file__).parent
+FIELDS = ("id", "pos", "vel", "force", "pos_rebuild")
+MODELS = sorted(mesh_bond_models.MODELS)
+
+
+def test_soft_bonded_wall_parameters_are_checked():
+    from engine import NRotSoftBondedWallPrms as P
+    with pytest.raises(ValueError, match="NRotSoftBondedWallPrms: normalK must be > 0"):
+        P("s", "w", 0.0, 1.0, 1, -1, True)
+    with pytest.raises(ValueError, match="NRotSoftBondedWallPrms: shearK must be >= 0"):
+        P("s", "w", 1.0, -1.0, 1, -1, True)
+    with pytest.raises(ValueError, match="NRotSoftBondedWallPrms: tagMask must be an integer"):
+        P("s", "w", 1.0, 1.0, 1, 1.5, True)
+    with pytest.raises(ValueError, match="NRotSoftBondedWallPrms: scaling must be True or False"):
+        P("s", "w", 1.0, 1.0, 1, -1, "yes")
+
+
+def test_soft_bonded_wall_holds_the_bottom_layer():
+    sim = mesh_bond_models.soft_wall()
+    g = sim.group("soft")
+    sim.run(400)
+    p = sim.particles
+    bonded = (p.tag & 1) == 1
+    assert g.slots.shape[0] == bonded.sum() > 10
+    assert np.array_equal(np.sort(g.slots), np.flatnonzero(bonded))
+    # the servo keeps the bonds' pull along its direction at the target (within a step's drift)
+    target = np.array([3.0, -10.0, 1.0])
+    fh = target / np.linalg.norm(target)
+    assert abs(sim.walls["floor"].force @ fh - np.linalg.norm(target)) < 0.5
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model", MODELS)
+def test_mesh_bond_model_resumes_bit_for_bit_in_a_new_process(model, tmp_path):
+    sim = mesh_bond_models.MODELS[model]()
+    sim.run(300)
+    ckpt = tmp_path / "c.h5"
+    save_checkpoint(sim, ckpt)
+    sim.run(500)
+    out = tmp_path / "resumed.npz"
+    code = (f"import numpy as np\n"
+            f"from engine.checkpoint import load_checkpoint\n"
+            f"s = load_checkpoint({str(ckpt)!r}); s.run(500)\n"
+            f"np.savez({str(out)!r}, **{{f: getattr(s.particles, f) for f in {FIELDS!r}}}, "
+            f"walls=np.array([w.origin for w in s.walls.values()]), "
+            f"meshes=np.concatenate([m.nodes.ravel() for m in list(s.meshes.values()) + "
+            f"list(s.meshes2d.values())] + [np.zeros(0)]))\n")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)), timeout=300)
+    assert r.returncode == 0, r.stderr
+    got = np.load(out)
+    for f in FIELDS:
+        assert np.array_equal(got[f], getattr(sim.particles, f)), f
+    assert np.array_equal(got["walls"], np.array([w.origin for w in sim.walls.values()]))
+
+
+def _run(model, steps, out, ranks=1):
+    cmd = [sys.executable, str(HERE / "mesh_bond_models.py"), model, str(steps), str(out)]
+    if ranks > 1:
+        cmd = [mpiexec(), "-n", str(ranks)] + cmd
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    return dict(np.load(out))
+
+
+def _rel(a, b, field):
+    return np.abs(a[field] - b[field]).max() / max(np.abs(a[field]).max(), 1e-300)
+
+
+@pytest.mark.mpi
+@pytest.mark.slow
+@pytest.mark.parametrize("model", MODELS)
+def test_mesh_bond_model_on_two_ranks(model, tmp_path):
+    one = _run(model, 800, tmp_path / "one.npz")
+    two = _run(model, 800, tmp_path / "two.npz", 2)
+    assert int(two["ranks"]) == 2
+    assert np.array_equal(one["id"], two["id"])
+    for f in ("pos", "vel", "walls"):
+        assert _rel(one, two, f) < 1e-9, f
