@@ -25,7 +25,7 @@ def _heap(two_d=False):
     return sim
 
 
-def _common(sim, ground=True):
+def _common(sim, ground=True, gravity=(0, -9.81, 0)):
     from engine import GravityPrms, LinDampingPrms, NRotElasticPrms, NRotElasticWallPrms
     from engine.savers import Saver, Schedule
     if ground:
@@ -34,7 +34,7 @@ def _common(sim, ground=True):
     sim.add_wall("top", (0, 3.2, 0), (0, -1, 0))
     sim.add_interaction(NRotElasticWallPrms("top_repel", "top", 2000.0))
     sim.add_interaction(NRotElasticPrms("contacts", 3000.0, True))
-    sim.add_interaction(GravityPrms("gravity", (0, -9.81, 0)))
+    sim.add_interaction(GravityPrms("gravity", gravity))
     sim.add_interaction(LinDampingPrms("damping", 0.05, 50))
     sim.savers.append(Saver("ekin", {"kind": "particle_scalar", "field": "e_kin"},
                             Schedule(0, 10 ** 9, 10), None))
@@ -54,7 +54,48 @@ def soft_wall():
     return sim
 
 
-MODELS = {"soft_wall": soft_wall}
+def _floor_mesh(sim, name="floor", half=3.0, cells=3):
+    """A square triangle mesh at y = 0 facing +y, ``cells`` x ``cells`` squares of two
+    triangles."""
+    from engine.mesh import TriMesh, add_mesh
+    xs = np.linspace(-half, half, cells + 1)
+    nodes = np.array([(x, 0.0, z) for z in xs for x in xs])
+    k = cells + 1
+    tris = []
+    for j in range(cells):
+        for i in range(cells):
+            a, b, c, d = j * k + i, j * k + i + 1, (j + 1) * k + i, (j + 1) * k + i + 1
+            tris += [(a, b, c), (d, c, b)]
+    return add_mesh(sim, TriMesh(name, nodes, tris))
+
+
+def _trimesh(build):
+    from engine import WallLoader
+    from engine.laws.bonded_trimesh import NRotBondedTriMeshPrms
+    from engine.laws.trimesh_wall import NRotElasticTriMeshPrms
+    sim = _heap()
+    _floor_mesh(sim)
+    sim.add_interaction(NRotBondedTriMeshPrms("mesh_bonds", "floor", 400.0, 0.05, build))
+    sim.add_interaction(NRotElasticTriMeshPrms("mesh_contact", "floor", 2000.0))
+    _common(sim, ground=False, gravity=(6.0, -9.81, 2.0))     # shears the bottom layer
+    sim.pre_step.append(WallLoader(sim, "top", (0, -0.5, 0), 0, 100))
+    return sim
+
+
+def trimesh_tag():
+    """The bottom layer's tag-3 particles bonded by tag to a triangle mesh floor, the heap sheared
+    sideways by a slanted gravity and pressed by the top wall: bonds stretch and break."""
+    from engine.laws.bonded_trimesh import MeshTagBuildPrms
+    return _trimesh(MeshTagBuildPrms(3, -1))
+
+
+def trimesh_gap():
+    """As trimesh_tag, bonded by gap (MeshGapBuildPrms(0.1))."""
+    from engine.laws.bonded_trimesh import MeshGapBuildPrms
+    return _trimesh(MeshGapBuildPrms(0.1))
+
+
+MODELS = {"soft_wall": soft_wall, "trimesh_tag": trimesh_tag, "trimesh_gap": trimesh_gap}
 
 
 if __name__ == "__main__":

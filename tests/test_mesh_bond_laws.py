@@ -47,6 +47,34 @@ def test_soft_bonded_wall_holds_the_bottom_layer():
     assert abs(sim.walls["floor"].force @ fh - np.linalg.norm(target)) < 0.5
 
 
+def test_bonded_trimesh_parameters_are_checked():
+    from engine.laws.bonded_trimesh import MeshGapBuildPrms, MeshTagBuildPrms
+    from engine.laws.bonded_trimesh import NRotBondedTriMeshPrms as P
+    with pytest.raises(ValueError, match="NRotBondedTriMeshPrms: breakDistance must be > 0"):
+        P("b", "m", 1.0, 0.0, MeshTagBuildPrms(1, -1))
+    with pytest.raises(ValueError, match="NRotBondedTriMeshPrms: buildPrms must be"):
+        P("b", "m", 1.0, 0.1, 3)
+    with pytest.raises(ValueError, match="MeshGapBuildPrms: maxDistance must be > 0"):
+        MeshGapBuildPrms(-0.1)
+    with pytest.raises(ValueError, match="MeshTagBuildPrms: mask must be an integer"):
+        MeshTagBuildPrms(1, 0.5)
+    sim = mesh_bond_models._heap()
+    with pytest.raises(ValueError, match="NRotBondedTriMeshPrms: no mesh named 'm'"):
+        sim.add_interaction(P("b", "m", 1.0, 0.1, MeshGapBuildPrms(0.1)))
+
+
+def test_bonded_trimesh_bonds_each_particle_once_and_breaks():
+    sim = mesh_bond_models.trimesh_gap()
+    g = sim.group("mesh_bonds")
+    p = sim.particles
+    assert np.unique(g.b_pid).shape[0] == g.b_pid.shape[0] > 10
+    gap = np.abs(p.pos[g.slots, 1] - p.rad[g.slots])
+    assert gap.max() < 0.1
+    sim.run(700)
+    assert 0 < g.n_bonds < g.b_pid.shape[0]          # some broke
+    assert np.array_equal(np.flatnonzero(g.b_broken == 0), g.rows)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("model", MODELS)
 def test_mesh_bond_model_resumes_bit_for_bit_in_a_new_process(model, tmp_path):
@@ -94,5 +122,27 @@ def test_mesh_bond_model_on_two_ranks(model, tmp_path):
     two = _run(model, 800, tmp_path / "two.npz", 2)
     assert int(two["ranks"]) == 2
     assert np.array_equal(one["id"], two["id"])
+    for f in ("pos", "vel", "walls"):
+        assert _rel(one, two, f) < 1e-9, f
+
+
+@pytest.mark.mpi
+@pytest.mark.slow
+@pytest.mark.parametrize("model", ["trimesh_tag", "soft_wall"])
+def test_two_rank_checkpoint_resumes_on_one_rank(model, tmp_path):
+    """A checkpoint gathered from two ranks (bonds broken on either rank) resumes on one."""
+    ckpt = tmp_path / "c.h5"
+    cmd = [sys.executable, str(HERE / "mesh_bond_models.py"), model, "800",
+           str(tmp_path / "two.npz"), "--checkpoint", "500", str(ckpt)]
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
+    r = subprocess.run([mpiexec(), "-n", "2"] + cmd, capture_output=True, text=True,
+                       timeout=600, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    two = dict(np.load(tmp_path / "two.npz"))
+    r = subprocess.run([sys.executable, str(HERE / "mesh_bond_models.py"), model, "800",
+                        str(tmp_path / "one.npz"), "--resume", str(ckpt)],
+                       capture_output=True, text=True, timeout=600, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    one = dict(np.load(tmp_path / "one.npz"))
     for f in ("pos", "vel", "walls"):
         assert _rel(one, two, f) < 1e-9, f

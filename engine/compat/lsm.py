@@ -1494,6 +1494,7 @@ _unsupported = {n: stub(f"esys.lsm.{n}") for n in in_section("esys.lsm")
                 if n not in prms_classes()}
 globals().update(_unsupported)
 globals().update(prms_classes())    # every registered law, by its ESyS name
+from engine.laws.bonded_trimesh import MeshGapBuildPrms, MeshTagBuildPrms  # noqa: E402
 
 UNSUPPORTED_NAMES = tuple(_unsupported)
 
@@ -1503,6 +1504,6 @@ __all__ = [
     "InteractionScalarFieldSaverPrms", "WallVectorFieldSaverPrms", "RestartCheckPointPrms",
     "InteractionPrms", "DampingPrms", "FieldSaverPrms", "ParticleFieldSaverPrms",
     "InteractionFieldSaverPrms", "WallFieldSaverPrms", "checkMpiDimensions", "checkParticleType",
-    "setVerbosity", "setVerbosityLevel",
+    "setVerbosity", "setVerbosityLevel", "MeshTagBuildPrms", "MeshGapBuildPrms",
     *prms_classes(), *UNSUPPORTED_NAMES,
 ]

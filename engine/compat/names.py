@@ -25,8 +25,8 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
-        "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
+        "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms",
+        "NRotBondedLinMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
