@@ -234,9 +234,11 @@ def _load(f, path, scenario):
     from engine.mesh import Mesh2D
     for k in sorted(f["meshes2d"]) if "meshes2d" in f else []:     # (absent before issue 13)
         g = f["meshes2d"][k]
-        sim.meshes2d[str(g.attrs["name"])] = Mesh2D(
-            str(g.attrs["name"]), *(g[a][()] for a in ("nodes", "edges", "node_ids", "node_tags",
-                                                       "edge_ids", "edge_tags")))
+        m2d = Mesh2D(str(g.attrs["name"]), *(g[a][()] for a in (
+            "nodes", "edges", "node_ids", "node_tags", "edge_ids", "edge_tags")))
+        for a in g:                      # the edges' own end points and normals, as saved
+            setattr(m2d, a, np.array(g[a][()]))
+        sim.meshes2d[m2d.name] = m2d
     conn = (f["connections/id1"][()], f["connections/id2"][()], f["connections/tag"][()])
     classes = prms_classes()
     sim.connections = tuple(np.zeros(0, np.int64) for _ in range(3))  # bond groups: see below

@@ -219,30 +219,74 @@ def _displacement(name: str, d) -> np.ndarray:
 class Mesh2D:
     """A 2D line mesh (ESyS readMesh2D(fileName, meshName, tag)): edges between nodes in the
     x-y plane. As ESyS's Mesh2D::LoadMesh, only the nodes some edge uses are kept, in file
-    order. Stored, moved and visited (visitNodeRefs2d); no interaction law uses it yet.
+    order; the laws of engine/laws/linmesh.py and bonded_linmesh.py act on it.
+
+    Geometry, as ESyS's Geometry/Edge2D.cpp and Model/Mesh2D.cpp build it: each edge keeps its
+    own copy of its two end points (``edge_p0``, ``edge_p1``: the node of the line's first and
+    second node id) and its normal n = unit((0, 0, 1) x (p1 - p0)) (the left of the direction
+    p0 -> p1); the nodes are ESyS's corners, each knowing the edges that use it
+    (``corner_start``, ``corner_edges``, in edge order). translateMeshBy moves the corners
+    only, not the edges (as ESyS 2.3.5 does); moveSingleMeshNodeBy moves one corner and the
+    ends of its edges, whose normals are made anew. ``edge_force`` is the force on each edge in
+    the last force pass (ESyS Edge2D::getForce: minus the bonded particles' forces; the
+    elastic law puts none there).
 
     Attributes (n nodes, m edges): name, nodes float64 (n,3) (z = 0), node_ids, node_tags
     int64 (n,), edges int64 (m,2) node indices (rows of ``nodes``), edge_ids, edge_tags int64
-    (m,)."""
+    (m,), edge_p0, edge_p1, edge_normals, edge_force float64 (m,3), corner_start (n+1,),
+    corner_edges int64."""
 
     def __init__(self, name: str, nodes, edges, node_ids, node_tags, edge_ids, edge_tags):
         if not isinstance(name, str) or not name:
             raise ValueError(f"mesh name must be a non-empty string, got {name!r}")
         self.name = name
         self.nodes = np.array(nodes, dtype=np.float64).reshape(-1, 3)
+        self.nodes[:, 2] = 0.0
         self.node_ids = np.array(node_ids, dtype=np.int64).reshape(-1)
         self.node_tags = np.array(node_tags, dtype=np.int64).reshape(-1)
         self.edges = np.array(edges, dtype=np.int64).reshape(-1, 2)
         self.edge_ids = np.array(edge_ids, dtype=np.int64).reshape(-1)
         self.edge_tags = np.array(edge_tags, dtype=np.int64).reshape(-1)
+        m = self.edges.shape[0]
+        self.edge_p0 = self.nodes[self.edges[:, 0]].copy() if m else np.zeros((0, 3))
+        self.edge_p1 = self.nodes[self.edges[:, 1]].copy() if m else np.zeros((0, 3))
+        self.edge_normals = np.zeros((m, 3))
+        for e in range(m):
+            self._edge_normal(e)
+        self.edge_force = np.zeros((m, 3))
+        n = self.nodes.shape[0]
+        counts = np.zeros(n + 1, np.int64)
+        for row in self.edges:
+            for v in row:
+                counts[v + 1] += 1
+        self.corner_start = np.cumsum(counts)
+        fill = self.corner_start[:-1].copy()
+        self.corner_edges = np.zeros(int(self.corner_start[-1]), np.int64)
+        for e, row in enumerate(self.edges):
+            for v in row:
+                self.corner_edges[fill[v]] = e
+                fill[v] += 1
+
+    def _edge_normal(self, e: int) -> None:
+        """ESyS Edge2D: n = ((0, 0, 1) x (p1 - p0)).unit()."""
+        b = self.edge_p1[e] - self.edge_p0[e]
+        c = np.array([0.0 * b[2] - 1.0 * b[1], 1.0 * b[0] - 0.0 * b[2], 0.0 * b[1] - 0.0 * b[0]])
+        length = float(np.sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]))
+        if not length > 0.0:
+            raise ValueError(f"mesh {self.name!r}: edge id {int(self.edge_ids[e])} has no "
+                             f"length")
+        self.edge_normals[e] = c / length
 
     @property
     def n_nodes(self) -> int:
         return self.nodes.shape[0]
 
     def move_by(self, d) -> None:
-        """ESyS translateMeshBy."""
-        self.nodes += _displacement(self.name, d)
+        """ESyS translateMeshBy: the corners (nodes) move, the edges do NOT (ESyS 2.3.5's
+        Mesh2D::translateBy moves only its corners; measured, tests/data/esys/k_linmesh_*)."""
+        d = _displacement(self.name, d)
+        d[2] = 0.0
+        self.nodes += d
 
     def node_index(self, node_id: int) -> int:
         k = np.flatnonzero(self.node_ids == int(node_id))
@@ -251,8 +295,21 @@ class Mesh2D:
         return int(k[0])
 
     def move_node(self, node_id: int, d) -> None:
-        """ESyS moveSingleMeshNodeBy."""
-        self.nodes[self.node_index(node_id)] += _displacement(self.name, d)
+        """ESyS moveSingleMeshNodeBy: the corner and the ends of its edges move; their normals
+        are made anew."""
+        k = self.node_index(node_id)
+        d = _displacement(self.name, d)
+        self.nodes[k] += d
+        self.nodes[k, 2] = 0.0
+        for e in self.corner_edges[self.corner_start[k]:self.corner_start[k + 1]]:
+            if self.edges[e, 0] == k:
+                self.edge_p0[e] += d
+            if self.edges[e, 1] == k:
+                self.edge_p1[e] += d
+            self._edge_normal(e)
+
+    def zero_forces(self) -> None:
+        self.edge_force[:] = 0.0
 
     def __repr__(self) -> str:
         return f"Mesh2D({self.name!r}, {self.n_nodes} nodes, {self.edges.shape[0]} edges)"

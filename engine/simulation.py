@@ -70,7 +70,7 @@ class Simulation:
         self.wall_groups: list = []
         self.bond_groups: list = []
         self.meshes: dict[str, object] = {}
-        #: 2D line meshes (ESyS readMesh2D); stored and moved, no law acts on them yet
+        #: 2D line meshes (ESyS readMesh2D; engine/laws/linmesh.py, bonded_linmesh.py)
         self.meshes2d: dict[str, object] = {}
         # bonds made by ESyS createConnections / readGeometry: (id1, id2, tag) arrays
         self.connections = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0, np.int64))

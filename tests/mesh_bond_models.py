@@ -11,7 +11,7 @@ def _heap(two_d=False):
     from engine import Domain, Simulation
     from engine.geometry import random_box_pack
     if two_d:
-        pos, rad = random_box_pack((-3, 0, 0), (3, 3, 0), 0.2, 0.4, max_insert_fails=300,
+        pos, rad = random_box_pack((-3.5, 0, 0), (3.5, 2.5, 0), 0.15, 0.3, max_insert_fails=300,
                                    seed=3, two_d=True)
     else:
         pos, rad = random_box_pack((-2, 0, -2), (2, 2.5, 2), 0.25, 0.45, max_insert_fails=300,
@@ -95,7 +95,44 @@ def trimesh_gap():
     return _trimesh(MeshGapBuildPrms(0.1))
 
 
-MODELS = {"soft_wall": soft_wall, "trimesh_tag": trimesh_tag, "trimesh_gap": trimesh_gap}
+def _line_floor(sim, name="line"):
+    """A 2D line mesh floor at y ~ 0 from x = -4 to 4, its normals up, slightly kinked."""
+    from engine.mesh import Mesh2D, add_mesh2d
+    nodes = [(-4.0, 0.0, 0.0), (-1.5, 0.0, 0.0), (1.0, -0.05, 0.0), (4.0, 0.0, 0.0)]
+    return add_mesh2d(sim, Mesh2D(name, nodes, [(0, 1), (1, 2), (2, 3)], [0, 1, 2, 3],
+                                  [0, 0, 0, 0], [10, 11, 12], [0, 0, 0]))
+
+
+def _linmesh(bonded):
+    from engine import WallLoader
+    from engine.laws.bonded_linmesh import NRotBondedLinMeshPrms
+    from engine.laws.bonded_trimesh import MeshGapBuildPrms
+    from engine.laws.linmesh import NRotElasticLinMeshPrms
+    sim = _heap(two_d=True)
+    _line_floor(sim)
+    sim.add_interaction(NRotElasticLinMeshPrms("line_contact", "line", 2000.0))
+    if bonded:
+        sim.add_interaction(NRotBondedLinMeshPrms("line_bonds", "line", 400.0, 0.05,
+                                                  MeshGapBuildPrms(0.1)))
+    _common(sim, ground=False, gravity=(5.0, -9.81, 0.0))
+    sim.pre_step.append(WallLoader(sim, "top", (0, -0.5, 0), 0, 100))
+    return sim
+
+
+def linmesh_elastic():
+    """2D discs on an elastic 2D line mesh floor, sheared by a slanted gravity, pressed by the
+    top wall."""
+    return _linmesh(False)
+
+
+def linmesh_bonded():
+    """As linmesh_elastic, the bottom layer also bonded to the line mesh by gap: bonds stretch
+    and break."""
+    return _linmesh(True)
+
+
+MODELS = {"soft_wall": soft_wall, "trimesh_tag": trimesh_tag, "trimesh_gap": trimesh_gap,
+          "linmesh_elastic": linmesh_elastic, "linmesh_bonded": linmesh_bonded}
 
 
 if __name__ == "__main__":

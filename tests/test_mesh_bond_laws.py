@@ -75,6 +75,53 @@ def test_bonded_trimesh_bonds_each_particle_once_and_breaks():
     assert np.array_equal(np.flatnonzero(g.b_broken == 0), g.rows)
 
 
+def test_linmesh_parameters_are_checked():
+    from engine.laws.bonded_linmesh import NRotBondedLinMeshPrms
+    from engine.laws.bonded_trimesh import MeshTagBuildPrms
+    from engine.laws.linmesh import NRotElasticLinMeshPrms, NRotElasticMesh2DPrms
+    with pytest.raises(ValueError, match="NRotElasticLinMeshPrms: normalK must be > 0"):
+        NRotElasticLinMeshPrms("e", "line", -1.0)
+    with pytest.raises(ValueError, match="NRotElasticMesh2DPrms: meshName must be"):
+        NRotElasticMesh2DPrms("e", "", 1.0)
+    with pytest.raises(ValueError, match="NRotBondedLinMeshPrms: buildPrms must be"):
+        NRotBondedLinMeshPrms("b", "line", 1.0, 0.1, None)
+    sim = mesh_bond_models._heap(two_d=True)
+    with pytest.raises(ValueError, match="NRotBondedLinMeshPrms: no 2D mesh named 'line'"):
+        sim.add_interaction(NRotBondedLinMeshPrms("b", "line", 1.0, 0.1, MeshTagBuildPrms(1, 1)))
+
+
+def _line_sim(pos, rad):
+    from engine import Domain, Simulation
+    from engine.laws.linmesh import NRotElasticLinMeshPrms
+    sim = Simulation(Domain((-10, -10, -1), (10, 10, 1), two_d=True), 2.0, 0.2, 1e-3)
+    sim.add_particles(np.array(pos, float), np.array(rad, float))
+    mesh_bond_models._line_floor(sim)
+    sim.add_interaction(NRotElasticLinMeshPrms("line_contact", "line", 100.0))
+    sim.start()
+    sim.compute_forces()
+    return sim
+
+
+def test_elastic_linmesh_edge_behind_edge_and_corner_forces():
+    # over edge 0 (normal +y), behind it (pushed along +y too, as ESyS), past the end node
+    sim = _line_sim([(-3.0, 0.4, 0), (-2.0, -0.3, 0), (4.3, 0.1, 0)], [0.5, 0.5, 0.5])
+    f = sim.particles.force
+    assert np.allclose(f[0], (0, 100.0 * 0.1, 0))
+    assert np.allclose(f[1], (0, 100.0 * 0.2, 0))
+    d = np.array([0.3, 0.1, 0.0])
+    assert np.allclose(f[2], 100.0 * (0.5 - np.linalg.norm(d)) * d / np.linalg.norm(d))
+
+
+def test_translating_a_2d_mesh_moves_its_corners_not_its_edges():
+    sim = _line_sim([(-3.0, 0.4, 0)], [0.5])
+    m = sim.meshes2d["line"]
+    p0 = m.edge_p0.copy()
+    m.move_by((0.0, 0.3, 0.0))
+    assert np.array_equal(m.edge_p0, p0) and m.nodes[0, 1] == 0.3
+    m.move_node(0, (0.0, 0.3, 0.0))                   # moving a node moves its edges' ends
+    assert m.edge_p0[0, 1] == 0.3 and m.edge_normals[0, 0] != 0.0
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("model", MODELS)
 def test_mesh_bond_model_resumes_bit_for_bit_in_a_new_process(model, tmp_path):
@@ -122,13 +169,14 @@ def test_mesh_bond_model_on_two_ranks(model, tmp_path):
     two = _run(model, 800, tmp_path / "two.npz", 2)
     assert int(two["ranks"]) == 2
     assert np.array_equal(one["id"], two["id"])
-    for f in ("pos", "vel", "walls"):
+    for f in ("pos", "walls"):
         assert _rel(one, two, f) < 1e-9, f
+    assert _rel(one, two, "vel") < 1e-6     # summation order: round-off grows (test_parallel)
 
 
 @pytest.mark.mpi
 @pytest.mark.slow
-@pytest.mark.parametrize("model", ["trimesh_tag", "soft_wall"])
+@pytest.mark.parametrize("model", ["trimesh_tag", "soft_wall", "linmesh_bonded"])
 def test_two_rank_checkpoint_resumes_on_one_rank(model, tmp_path):
     """A checkpoint gathered from two ranks (bonds broken on either rank) resumes on one."""
     ckpt = tmp_path / "c.h5"
@@ -144,5 +192,6 @@ def test_two_rank_checkpoint_resumes_on_one_rank(model, tmp_path):
                        capture_output=True, text=True, timeout=600, env=env)
     assert r.returncode == 0, r.stdout + r.stderr
     one = dict(np.load(tmp_path / "one.npz"))
-    for f in ("pos", "vel", "walls"):
+    for f in ("pos", "walls"):
         assert _rel(one, two, f) < 1e-9, f
+    assert _rel(one, two, "vel") < 1e-6     # summation order: round-off grows (test_parallel)

@@ -1323,9 +1323,9 @@ class LsmMpi:
 
     def readMesh2D(self, fileName, meshName, tag):
         """ESyS readMesh2D(fileName, meshName, tag): a 2D line mesh (its edges of that tag).
-        dembatch stores it (translateMeshBy, moveSingleMeshNodeBy, visitNodeRefs2d and
-        checkpoints know it), but no interaction law uses it yet: NRotElasticMesh2DPrms is
-        part of the next issue."""
+        NRotElasticLinMeshPrms, NRotElasticMesh2DPrms and NRotBondedLinMeshPrms act on it;
+        translateMeshBy, moveSingleMeshNodeBy, visitNodeRefs2d, visitRefStressPairs2d and
+        checkpoints know it."""
         add_mesh2d(self._engine(), read_mesh2d(fileName, meshName, _int(tag, "readMesh2D: tag")))
 
     def _mesh(self, meshName, who: str):
@@ -1352,6 +1352,33 @@ class LsmMpi:
         nodes), in ascending order."""
         for nid in np.unique(self._mesh(meshName, "visitNodeRefs2d").node_ids):
             nodeRefVisitor.visitNodeRef(int(nid))
+
+    def visitRefStressPairs2d(self, meshName, refStressVisitor):
+        """ESyS visitRefStressPairs2d(meshName, refStressVisitor):
+        refStressVisitor.visitRefStressPair(edgeId, Vec3) for each edge id of the 2D mesh, in
+        ascending order, with the force on the edge over its length (ESyS Edge2D::
+        getForceDensity; only NRotBondedLinMesh puts forces on edges, engine/laws/
+        bonded_linmesh.py), from the last force pass, summed over the ranks (measured on ESyS
+        2.3.5, tests/data/esys/k_linmesh_bonded_*; its binary now and then reports (0, 0, 0)
+        for every edge of a run, and always does with a flat z extent -- its count of a mesh
+        reaction depends on its workers' inner cells -- dembatch does not)."""
+        if not callable(getattr(refStressVisitor, "visitRefStressPair", None)):
+            raise ValueError("visitRefStressPairs2d needs an object with a "
+                             "visitRefStressPair(id, stress) method")
+        sim = self._engine()
+        m = sim.meshes2d.get(meshName)
+        if m is None:
+            raise ValueError(f"visitRefStressPairs2d: no 2D mesh named {meshName!r} (2D "
+                             f"meshes: {', '.join(sim.meshes2d) or 'none'})")
+        force = np.asarray(sim.reduce_sum(m.edge_force.ravel()), np.float64).reshape(-1, 3)
+        v = m.edge_p1 - m.edge_p0
+        length = np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2])
+        stress: dict[int, np.ndarray] = {}
+        for e, eid in enumerate(m.edge_ids.tolist()):
+            s = force[e] / length[e]
+            stress[eid] = stress[eid] + s if eid in stress else s
+        for eid in sorted(stress):
+            refStressVisitor.visitRefStressPair(int(eid), Vec3(*stress[eid]))
 
     # ----------------------------------------------------------- running
     def _runnable(self, runnable, who: str):

@@ -26,8 +26,7 @@ UNSUPPORTED: dict[str, str] = {
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
         "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms",
-        "NRotBondedLinMeshPrms",
-        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
+        "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         "VWFrictionPrms",
@@ -64,7 +63,6 @@ UNSUPPORTED: dict[str, str] = {
         "addScalarTriangleSaveField", "addVectorTriangleSaveField",    # triangle field savers
         "createSphereBody", "getSphereBodyForce", "getSphereBodyPosition",
         "moveSphereBodyBy",                                            # sphere bodies
-        "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
     )},
 }
 
