@@ -1,12 +1,16 @@
 """NRotBondedWall: particles of one tag tied to a planar wall by linear springs
-(ESyS NRotBondedWallPrms(name, wallName, normalK, particleTag)).
+(ESyS NRotBondedWallPrms(name, wallName, normalK, particleTag[, tagMask])).
 
-For each particle whose tag was particleTag when the group was created:
+At every neighbour rebuild (and when the group is made) the group takes the particles within
+gridSpacing of the wall plane, |(x - O) . n| < gridSpacing (ESyS CBWallInteractionGroup::Update
+with getParticlesAtPlane); those whose tag fits, (tag & tagMask) == (particleTag & tagMask)
+(tagMask -1 when not given, as in ESyS), are bonded:
     F = -k_b (u_p - u_w),  u_p = x - x_initial,  u_w = O - O_initial
-    k_b = pi r normalK in 3D (ESyS takes pi = 3.1415926536 here), normalK in 2D.
-The group's other candidate particles (|dist| < gridSpacing at the last rebuild) meet the wall
-as an NRotElasticWall with the same normalK. ``wall.force`` accumulates the force on the
-particles. The bonds are kept by particle id.
+    k_b = pi r normalK in 3D (ESyS takes pi = 3.1415926536 here), normalK in 2D;
+the others meet the wall as an NRotElasticWall with the same normalK. So a tagged particle
+farther than gridSpacing from the wall at a rebuild feels nothing from it until a rebuild finds
+it near again (measured on ESyS 2.3.5, tests/data/esys/k_bonded_wall_far). ``wall.force``
+accumulates the force on the particles.
 """
 from __future__ import annotations
 
@@ -60,30 +64,29 @@ def bonded_wall_response(pos, pos0, rad, slots, cand, origin, origin0, normal, k
 
 
 class BondedWallGroup:
-    """A bonded wall group: the wall, the ids bonded to it, their slots and the elastic
-    candidates among the other particles."""
+    """A bonded wall group: the wall, the slots of the particles bonded to it and the elastic
+    candidates among the other particles near it."""
 
     category = "wall"
     #: particle-slot arrays (each with the arrays that run parallel to it); engine/pairs.py
     slot_fields = {"candidates": (), "slots": ()}
 
     def __init__(self, prms, sim):
-        particles = sim.particles
         self.prms = prms
         self.name = prms.name
         self.wall = sim.wall(prms.wallName)
-        self.bonded_ids = np.sort(particles.id[particles.tag == prms.particleTag])
         self.slots = np.zeros(0, np.int64)
         self.candidates = np.zeros(0, np.int64)
 
     def on_rebuild(self, sim, old_keys) -> None:
-        """Re-find the bonded ids' slots (those that left the domain drop out) and the elastic
-        candidates among the other particles."""
+        """The particles near the wall: bonded (tag fits) or elastic (the others)."""
         p, grid_spacing, n = sim.particles, sim.neighbours.grid_spacing, sim.n_owned
-        bonded = np.isin(p.id[:n], self.bonded_ids)
-        self.slots = np.flatnonzero(bonded).astype(np.int64)
+        prms = self.prms
+        fits = (p.tag[:n] & prms.tagMask) == (prms.particleTag & prms.tagMask)
+        self.slots = wall_candidates(p.pos[:n], self.wall.origin, self.wall.normal,
+                                     grid_spacing, ~fits)
         self.candidates = wall_candidates(p.pos[:n], self.wall.origin, self.wall.normal,
-                                          grid_spacing, bonded)
+                                          grid_spacing, fits)
 
     def apply(self, sim) -> None:
         p, ctx = sim.particles, sim.ctx
@@ -118,18 +121,21 @@ class BondedWallGroup:
 @law("wall", group=BondedWallGroup)
 @dataclass(frozen=True)
 class NRotBondedWallPrms:
-    """ESyS NRotBondedWallPrms(name, wallName, normalK, particleTag)."""
+    """ESyS NRotBondedWallPrms(name, wallName, normalK, particleTag, tagMask=-1)."""
 
     name: str
     wallName: str
     normalK: float
     particleTag: int
+    tagMask: int = -1
 
     def __post_init__(self):
         who = "NRotBondedWallPrms"
         check_name(who, self.name)
         check_name(who, self.wallName)
         object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
-        tag = self.particleTag
-        if not isinstance(tag, (int, np.integer)) or isinstance(tag, bool):
-            raise ValueError(f"{who}: particleTag must be an integer, got {self.particleTag!r}")
+        for k in ("particleTag", "tagMask"):
+            v = getattr(self, k)
+            if not isinstance(v, (int, np.integer)) or isinstance(v, bool):
+                raise ValueError(f"{who}: {k} must be an integer, got {v!r}")
+            object.__setattr__(self, k, int(v))
