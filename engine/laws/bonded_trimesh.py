@@ -29,8 +29,9 @@ sign). The forces act through the particle centre (no torque).
 Order: ESyS adds these forces after the unbonded pair groups, with the bonded groups, in the
 order of the names; here the group is a "pair" group of order 1: after every unbonded pair
 group and before the particle-pair bond groups (NRotBond, ...), in name order among the mesh
-bond groups. A broken mesh bond does not make ESyS refresh its wall candidates at once (it does,
-as for any broken bond); only round-off or that refresh could tell the two apart.
+bond groups (a difference of round-off only). In a step where any bond broke, ESyS also finds
+its wall groups' candidates anew (TSubLattice::updateInteractions); dembatch does that only at
+neighbour rebuilds, for these bonds as for NRotBond's.
 
 Parallel runs: the bond list (particle id, triangle, anchor, break length, broken) is the same
 on every rank; each rank computes the bonds of the particles it owns, and at each neighbour
