@@ -195,3 +195,35 @@ def test_two_rank_checkpoint_resumes_on_one_rank(model, tmp_path):
     for f in ("pos", "walls"):
         assert _rel(one, two, f) < 1e-9, f
     assert _rel(one, two, "vel") < 1e-6     # summation order: round-off grows (test_parallel)
+
+
+@pytest.mark.mpi
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["k_bonded_trimesh_tag", "k_linmesh_bonded_gap",
+                                  "k_soft_bonded_wall_servo"])
+def test_esys_case_on_two_ranks(case, tmp_path):
+    """The ESyS case run through the esys.lsm layer split over two ranks (mpiDimList [2,1,1];
+    the particles lie on both sides of the cut) still agrees with what ESyS printed."""
+    import gzip
+    import shutil
+
+    from test_esys_agreement import DATA, _rows
+    src = DATA / case
+    (tmp_path / "script.py").write_text((src / "script.py").read_text().replace(
+        "mpiDimList=[1,1,1]", "mpiDimList=[2,1,1]"))
+    for extra in src.glob("*.msh"):
+        shutil.copy(extra, tmp_path)
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
+    r = subprocess.run([mpiexec(), "-n", "2", sys.executable, "-m", "dembatch.cli", "esys",
+                        "script.py"], cwd=tmp_path, env=env, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stdout + r.stderr
+    ref = _rows(gzip.open(src / "esys_stdout.txt.gz", "rt").read())
+    ours = _rows(r.stdout)
+    keys = sorted(ref)
+    assert all(k in ours for k in keys)
+    a = np.array([ref[k] for k in keys])
+    b = np.array([ours[k] for k in keys])
+    scale = np.concatenate([np.repeat(max(np.abs(a[:, c:c + 3]).max(), 1e-300), 3)
+                            for c in range(0, a.shape[1], 3)])
+    assert (np.abs(a - b) / scale).max() < 1e-9
