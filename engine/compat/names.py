@@ -25,10 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "MeshGapBuildPrms",
-        "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
-        "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms",
-        "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
+        "CappedNRotBondPrms", "NRotShortBondPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         # interaction-group handles and their id-pair containers
         "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
@@ -54,11 +51,6 @@ UNSUPPORTED: dict[str, str] = {
     "esys.lsm.util.process": "ESyS's subprocess helper for its tools: use subprocess",
     "esys.lsm.util.ThreadedWriter": "ESyS's subprocess helper for its tools: use subprocess",
     "esys.lsm.util.getLogger": "ESyS's logging helper: use logging.getLogger",
-
-    # ------------------------------------------------------------------ LsmMpi
-    **{f"esys.lsm.LsmMpi.{n}": NEXT for n in (
-        "visitRefStressPairs2d",                  # stresses of a 2D mesh's interactions
-    )},
 }
 
 
