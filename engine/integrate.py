@@ -18,9 +18,9 @@ def integrate_translation(pos, vel, force, inv_mass, dynamic, dt, two_d):
             force[p, 2] = 0.0
         if not dynamic[p]:
             continue
-        im = inv_mass[p] * dt
+        im = inv_mass[p]
         for a in range(3):
-            vel[p, a] += force[p, a] * im
+            vel[p, a] += force[p, a] * im * dt              # ESyS: (F / m) dt
             pos[p, a] += vel[p, a] * dt
 
 
@@ -52,11 +52,11 @@ def integrate_rotation(quat, angvel, torque, inv_inertia, rotates, dt, two_d):
         n1 = q1 + h * (q0 * wx + (wy * q3 - wz * q2))
         n2 = q2 + h * (q0 * wy + (wz * q1 - wx * q3))
         n3 = q3 + h * (q0 * wz + (wx * q2 - wy * q1))
-        norm = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)
-        quat[p, 0] = n0 / norm
-        quat[p, 1] = n1 / norm
-        quat[p, 2] = n2 / norm
-        quat[p, 3] = n3 / norm
+        inv = 1.0 / np.sqrt(n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)    # ESyS: q (1 / |q|)
+        quat[p, 0] = n0 * inv
+        quat[p, 1] = n1 * inv
+        quat[p, 2] = n2 * inv
+        quat[p, 3] = n3 * inv
 
 
 @njit(cache=True, error_model="numpy")

@@ -285,14 +285,14 @@ def test_gravity_free_fall_is_symplectic_euler(make_sim):
     sim.add_particles(pos=[x0], rad=[1.0], mass=[m], vel=[v0])
     sim.add_interaction(GravityPrms("g", g))
     n = 700
-    # the same float operations in plain Python
+    # the same float operations in plain Python (ESyS's order: v += ((F (1/m)) dt)
     x = [float(c) for c in x0]
     v = [float(c) for c in v0]
-    im = (1.0 / m) * dt
+    im = 1.0 / m
     for _ in range(1, n + 1):
         sim.step_once()
         for a in range(3):
-            v[a] += (m * g[a]) * im
+            v[a] += (m * g[a]) * im * dt
             x[a] += v[a] * dt
         np.testing.assert_array_equal(sim.particles.pos[0], x)
         np.testing.assert_array_equal(sim.particles.vel[0], v)

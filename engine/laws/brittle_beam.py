@@ -54,6 +54,7 @@ def _signed_angle(s, c):
 @njit(cache=True, error_model="numpy")
 def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx, force,
                         torque):
+    """ESyS CRotBondedInteraction::calcForces, with its order of floating-point operations."""
     for b in range(s1.shape[0]):
         i = s1[b]
         j = s2[b]
@@ -67,13 +68,15 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         ks = const[b, KS]
         kb = const[b, KB]
         kt = const[b, KT]
-        # normal force
-        f = kr * (rb_norm - r0) / rb_norm
-        frx, fry, frz = f * rbx, f * rby, f * rbz
-        # shear from the change of the bond direction
+        # normal force: kr ((|rb| - r0) rb / |rb|)
+        c = rb_norm - r0
+        frx = kr * (c * rbx / rb_norm)
+        fry = kr * (c * rby / rb_norm)
+        frz = kr * (c * rbz / rb_norm)
+        # shear from the turn of the bond direction
         dx, dy, dz = d0[b, 0], d0[b, 1], d0[b, 2]
-        d_norm = math.sqrt(dx * dx + dy * dy + dz * dz)
-        gcos = (rbx * dx + rby * dy + rbz * dz) / (rb_norm * d_norm)
+        gcos = (rbx * dx + rby * dy + rbz * dz) / (rb_norm * math.sqrt(dx * dx + dy * dy
+                                                                       + dz * dz))
         gamma = math.acos(gcos) if -1.0 < gcos < 1.0 else 0.0
         ax = rby * dz - rbz * dy  # rb x D0
         ay = rbz * dx - rbx * dz
@@ -84,13 +87,13 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         b_norm = math.sqrt(bx * bx + by * by + bz * bz)
         fstx = fsty = fstz = 0.0
         if b_norm != 0.0:
-            c = ks * r0 * gamma / b_norm
-            fstx, fsty, fstz = c * bx, c * by, c * bz
+            c = ks * r0 * gamma
+            fstx, fsty, fstz = c * bx / b_norm, c * by / b_norm, c * bz / b_norm
         mstx = msty = mstz = 0.0
         a_norm = math.sqrt(ax * ax + ay * ay + az * az)
         if a_norm != 0.0:
-            c = -math.sqrt(fstx * fstx + fsty * fsty + fstz * fstz) / a_norm
-            mstx, msty, mstz = c * ax, c * ay, c * az
+            c = -math.sqrt(fstx * fstx + fsty * fsty + fstz * fstz)
+            mstx, msty, mstz = c * ax / a_norm, c * ay / a_norm, c * az / a_norm
         # the frame whose z axis is rb (quaternion qm)
         q0 = HALF_SQRT_2 * math.sqrt((rb_norm + rbz) / rb_norm)
         q1 = -HALF_SQRT_2 * math.sqrt((rb_norm - rbz) / rb_norm)
@@ -104,7 +107,7 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         # relative rotation r = qm^-1 (q1^-1 q2) qm
         a0, a1, a2, a3 = qmul(quat[i, 0], -quat[i, 1], -quat[i, 2], -quat[i, 3],
                               quat[j, 0], quat[j, 1], quat[j, 2], quat[j, 3])
-        a0, a1, a2, a3 = qmul(q0, -q1, -q2, 0.0, a0, a1, a2, a3)
+        a0, a1, a2, a3 = qmul(q0, -q1, -q2, -0.0, a0, a1, a2, a3)
         rw, rx, ry, rz = qmul(a0, a1, a2, a3, q0, q1, q2, 0.0)
         temp0 = rw * rw + rz * rz
         psi = 0.0
@@ -128,18 +131,19 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
                 c_phi = (rx * rz + rw * ry) / den
                 s_phi = (ry * rz - rw * rx) / den
             mbx, mby, mbz = matTvec(mat, -0.5 * kb * theta * s_phi, 0.5 * kb * theta * c_phi, 0.0)
-            h = 0.5 * ks * theta * r0
-            fsrx, fsry, fsrz = matTvec(mat, -h * c_phi, -h * s_phi, 0.0)
-            msrx, msry, msrz = matTvec(mat, h * s_phi, -h * c_phi, 0.0)
-        e1 = rad[i] / r0 * p_norm
-        e2 = rad[j] / r0 * p_norm
+            fsrx, fsry, fsrz = matTvec(mat, -0.5 * ks * c_phi * theta * r0,
+                                       -0.5 * ks * s_phi * theta * r0, 0.0)
+            msrx, msry, msrz = matTvec(mat, 0.5 * ks * s_phi * theta * r0,
+                                       -0.5 * ks * c_phi * theta * r0, 0.0)
+        e1 = rad[i] / r0
+        e2 = rad[j] / r0
         fx, fy, fz = matTvec(m1, frx + fstx + fsrx, fry + fsty + fsry, frz + fstz + fsrz)
-        t1x, t1y, t1z = matTvec(m1, mbx + mtx + msrx * e1 + mstx * e1,
-                                mby + mty + msry * e1 + msty * e1,
-                                mbz + mtz + msrz * e1 + mstz * e1)
-        t2x, t2y, t2z = matTvec(m1, msrx * e2 + mstx * e2 - mbx - mtx,
-                                msry * e2 + msty * e2 - mby - mty,
-                                msrz * e2 + mstz * e2 - mbz - mtz)
+        t1x, t1y, t1z = matTvec(m1, mbx + mtx + msrx * e1 * p_norm + mstx * e1 * p_norm,
+                                mby + mty + msry * e1 * p_norm + msty * e1 * p_norm,
+                                mbz + mtz + msrz * e1 * p_norm + mstz * e1 * p_norm)
+        t2x, t2y, t2z = matTvec(m1, msrx * e2 * p_norm + mstx * e2 * p_norm - mbx - mtx,
+                                msry * e2 * p_norm + msty * e2 * p_norm - mby - mty,
+                                msrz * e2 * p_norm + mstz * e2 * p_norm - mbz - mtz)
         sx, sy, sz = fstx + fsrx, fsty + fsry, fstz + fsrz
         state[b, SH_FORCE] = math.sqrt(sx * sx + sy * sy + sz * sz)
         state[b, T_MOMENT] = math.sqrt(mtx * mtx + mty * mty + mtz * mtz)
@@ -224,7 +228,7 @@ class BrittleBeamPrms:
             r_eff = 0.5 * d if self.meanR_scaling else np.minimum(rad1, rad2)
             length = d
             area = r_eff * r_eff
-            polar = 0.5 * r_eff ** 4
+            polar = 0.5 * r_eff * r_eff * r_eff * r_eff      # ESyS's order of operations
             inertia = 0.5 * polar
         out = np.empty((n, 8))
         out[:, KR] = np.pi * e * area / length
