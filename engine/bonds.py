@@ -41,10 +41,12 @@ class BondGroup:
         x1, x2 = p.pos[self.s1], p.pos[self.s2]
         d0 = min_image_rows(x2 - x1, sim.domain)
         self.d0 = d0
-        self.const = prms.constants(x1, x1 + d0, p.rad[self.s1], p.rad[self.s2],
-                                    sim.domain.two_d)
+        # the partner where the bond sees it: x2 itself unless across the periodic boundary
+        # (so that pos2 - pos1 is exactly x2 - x1, as in ESyS)
+        x2 = np.where(d0 == x2 - x1, x2, x1 + d0)
+        self.const = prms.constants(x1, x2, p.rad[self.s1], p.rad[self.s2], sim.domain.two_d)
         if hasattr(prms, "initial_state"):
-            self.state = prms.initial_state(x1, x1 + d0)
+            self.state = prms.initial_state(x1, x2)
         else:
             self.state = np.zeros((self.id1.shape[0], prms.state_width))
         self.rsum = p.rad[self.s1] + p.rad[self.s2]

@@ -25,10 +25,10 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "HertzMindlinViscoPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
+        "HertzMindlinViscoPrms", "LinearDashpotPrms", "MeshGapBuildPrms",
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
-        "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
+        "NRotSoftBondedWallPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         "VWFrictionPrms",
         # interaction-group handles and their id-pair containers
