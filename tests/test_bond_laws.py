@@ -185,3 +185,47 @@ def test_bond_law_on_two_ranks(law, tmp_path):
     assert one["bonds"][-1] < one["bonds"][0]
     assert np.array_equal(one["series_nbonds"], two["series_nbonds"])
     assert _rel(one, two, "series_epot") < 1e-9
+
+
+def test_esys_id_pair_containers_and_group_handles():
+    """As measured with ESyS 2.3.5's esys.lsm (Debian's /usr/bin/python3)."""
+    import pickle
+
+    from engine.compat.idpairs import (
+        BondInteractionGroup,
+        InteractionGroup,
+        ParticleIdPair,
+        ParticleIdPairSet,
+        ParticleIdPairVector,
+    )
+    P = ParticleIdPair
+    p = P(5, 2)
+    assert (p[0], p[1], p[-1], len(p), hash(p)) == (2, 5, 5, 2, 10)
+    assert tuple(p) == (2, 5) and p == P(2, 5) and not p < P(2, 5) and P(1, 9) < p
+    assert tuple(pickle.loads(pickle.dumps(p))) == (2, 5)
+    with pytest.raises(IndexError, match="Index 2 out of range"):
+        p[2]
+    with pytest.raises(TypeError):
+        P(1.5, 2)
+    f = lambda s: [tuple(q) for q in s]                         # noqa: E731
+    a = ParticleIdPairSet([P(3, 1), P(2, 5), P(1, 3)])
+    b = ParticleIdPairSet([P(5, 2), P(7, 0)])
+    assert len(a) == 2 and f(a) == [(1, 3), (2, 5)]
+    assert f(a.union(b)) == [(0, 7), (1, 3), (2, 5)]
+    assert f(a.intersection(b)) == [(2, 5)] and f(a.difference(b)) == [(1, 3)]
+    assert a == ParticleIdPairSet([P(1, 3), P(2, 5)]) and f(pickle.loads(pickle.dumps(a))) == f(a)
+    v = ParticleIdPairVector([P(4, 1), P(0, 2)])
+    assert len(v) == 2 and f(v) == [(1, 4), (0, 2)] and tuple(v[-2]) == (1, 4)
+    v[0] = P(9, 8)
+    v.append(P(3, 3))
+    assert f(pickle.loads(pickle.dumps(v))) == [(8, 9), (0, 2), (3, 3)]
+    with pytest.raises(IndexError, match="Index out of range"):
+        v[3]
+    with pytest.raises(TypeError, match="ParticleIdPair"):
+        ParticleIdPairSet([(1, 2)])
+    v.clear()
+    assert len(v) == 0
+    assert issubclass(BondInteractionGroup, InteractionGroup)
+    for cls in (InteractionGroup, BondInteractionGroup):
+        with pytest.raises(RuntimeError, match="cannot be instantiated from Python"):
+            cls()

@@ -31,6 +31,13 @@ from engine.compat.fieldsavers import (
     ParticleScalarFieldSaverPrms,
     WallVectorFieldSaverPrms,
 )
+from engine.compat.idpairs import (  # noqa: F401 -- esys.lsm names
+    BondInteractionGroup,
+    InteractionGroup,
+    ParticleIdPair,
+    ParticleIdPairSet,
+    ParticleIdPairVector,
+)
 from engine.compat.names import in_section
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
 from engine.compat.vec import Vec3
@@ -1506,3 +1513,5 @@ __all__ = [
     "setVerbosity", "setVerbosityLevel",
     *prms_classes(), *UNSUPPORTED_NAMES,
 ]
+__all__ += ["InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
+            "ParticleIdPairVector"]

@@ -31,9 +31,6 @@ UNSUPPORTED: dict[str, str] = {
         "NRotSoftBondedWallPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         "VWFrictionPrms",
-        # interaction-group handles and their id-pair containers
-        "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
-        "ParticleIdPairVector",
         # field savers and their trigger
         "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
         "InteractionVectorFieldSaverPrms", "ParticleVectorFieldSaverPrms",
