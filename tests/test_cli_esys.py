@@ -50,13 +50,17 @@ def _script(tmp_path, body: str) -> Path:
 
 
 def test_unsupported_prms_is_one_line_error(tmp_path):
+    from engine.compat.names import UNSUPPORTED
+    listed = sorted(k for k in UNSUPPORTED if k.startswith("esys.lsm.") and k.endswith("Prms"))
+    if not listed:
+        pytest.skip("every ESyS parameter class is implemented")
+    name = listed[0].rsplit(".", 1)[1]
     s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
-                          "b = RotBondPrms(name='b', normalK=1.0)\n")
+                          f"b = {name}(name='b', normalK=1.0)\n")
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
-    assert r.stderr.strip() == ("error: s.py:4: esys.lsm.RotBondPrms is not supported by "
-                                "dembatch: not yet implemented (next issue: interaction groups "
-                                "/ field savers)")
+    assert r.stderr.strip() == (f"error: s.py:4: esys.lsm.{name} is not supported by "
+                                f"dembatch: {UNSUPPORTED[listed[0]]}")
 
 
 def test_wrong_arguments_are_one_line_error(tmp_path):
