@@ -229,3 +229,12 @@ def test_esys_id_pair_containers_and_group_handles():
     for cls in (InteractionGroup, BondInteractionGroup):
         with pytest.raises(RuntimeError, match="cannot be instantiated from Python"):
             cls()
+
+
+def test_checkpointer_snapshot_writes_esys_bond_types(tmp_path):
+    """createCheckPointer's data file names each bonded group by ESyS's interaction type and
+    gives a short bond's rest length, as ESyS 2.3.5 wrote it (identical file)."""
+    snaps = HERE / "data" / "esys_snapshots"
+    run_esys_script(snaps / "bond_types.py", tmp_path)
+    assert ((tmp_path / "snap_t=10_1.txt").read_text()
+            == (snaps / "bond_types_t=10_1.txt").read_text())

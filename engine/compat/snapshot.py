@@ -3,8 +3,9 @@
 At each save step t two files are written: ``<prefix>_t=<t>_0.txt`` (header, 6 significant
 digits) and ``<prefix>_t=<t>_1.txt`` (data, 9 significant digits): the particle count, one line
 per particle (NRotSphere: 22 fields, RotSphere: 29 — seed tutorial section 2.2.2), the number of
-bonded interaction groups, each as its type (RotBonded / Bonded), its bond count and one
-``id1 id2 tag`` line per bond, and ``TMIG 0``.
+bonded interaction groups, each as its ESyS interaction type (Bonded, RotBonded, ShortBonded,
+CappedBonded: the law's ``esys_type``), its bond count and one ``id1 id2 tag`` line per bond
+(ShortBonded: ``id1 id2 tag r0``), and ``TMIG 0``.
 Steps: begin <= t <= end with (t - begin) % incr == 0,
 and t == end.
 """
@@ -100,11 +101,16 @@ def write_snapshot(sim, prefix: str, t: int, num_steps: int) -> None:
         lines.append(" ".join(f))
     lines.append(str(len(sim.bond_groups)))
     for g in sim.bond_groups:
-        lines.append("RotBonded" if getattr(g.prms, "rotational", False) else "Bonded")
+        # the ESyS interaction type (getType) and any extra per-bond columns of its checkpoint
+        # record (ShortBonded: the rest length)
+        lines.append(getattr(g.prms, "esys_type", "Bonded"))
         lines.append(str(g.n))
         order = np.lexsort((g.id2, g.id1))
         tag = int(g.prms.tag)
-        lines.extend(f"{int(g.id1[k])} {int(g.id2[k])} {tag}" for k in order)
+        cols = g.prms.snapshot_columns(g) if hasattr(g.prms, "snapshot_columns") else None
+        lines.extend(f"{int(g.id1[k])} {int(g.id2[k])} {tag}"
+                     + ("" if cols is None else "".join(" " + _g(v, 9) for v in cols[k]))
+                     for k in order)
     lines.append("TMIG 0")
     _atomic_write(f"{prefix}_t={t}_1.txt", "\n".join(lines) + "\n")
 

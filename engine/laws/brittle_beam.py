@@ -198,6 +198,7 @@ class BrittleBeamPrms:
     beta2: float = 1.0
 
     state_width = 4
+    esys_type = "RotBonded"        # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
         who = "BrittleBeamPrms"

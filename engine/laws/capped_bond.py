@@ -59,6 +59,7 @@ class CappedNRotBondPrms:
     tag: int
 
     state_width = 2
+    esys_type = "CappedBonded"     # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
         who = "CappedNRotBondPrms"

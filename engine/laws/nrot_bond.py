@@ -48,6 +48,7 @@ class NRotBondPrms:
     scaling: bool = True
 
     state_width = 2
+    esys_type = "Bonded"           # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
         who = "NRotBondPrms"

@@ -86,6 +86,7 @@ class RotBondPrms:
     truncated: float = 1.0
 
     state_width = 4
+    esys_type = "RotBonded"        # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
         who = "RotBondPrms"

@@ -60,6 +60,7 @@ class NRotShortBondPrms:
     tag: int
 
     state_width = 2
+    esys_type = "ShortBonded"      # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
         who = "NRotShortBondPrms"
@@ -92,6 +93,10 @@ class NRotShortBondPrms:
         p, ctx = sim.particles, sim.ctx
         short_bond_forces(p.pos, bonds.s1, bonds.s2, bonds.const, bonds.state, ctx.periodic_x,
                           ctx.lx, p.force)
+
+    def snapshot_columns(self, bonds) -> np.ndarray:
+        """ESyS's CheckPointer record of a short bond ends with its rest length."""
+        return bonds.const[:, R0:R0 + 1]
 
     def broken(self, bonds) -> np.ndarray:
         return (bonds.state[:, DIST] - bonds.const[:, R0]) > bonds.const[:, BREAK]
