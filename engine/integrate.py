@@ -2,6 +2,8 @@
 
 Translation:  v <- v + dt F / m;  x <- x + dt v
 Rotation:     w <- w + dt M / I;  q <- q + (dt / 2) (0, w) q, then q is normalised
+with ESyS's floating-point operations (CParticle::integrate, CRotParticle::integrate and
+rescale): v += (F (1/m)) dt, w += M ((1/I) dt), q *= 1/|q| -- so runs agree bit for bit.
 In 2D (force2dComputations) F_z, M_x and M_y are zeroed first. A non-dynamic particle keeps its
 position and velocity; a non-rotating one keeps its orientation and has zero angular velocity.
 """
