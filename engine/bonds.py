@@ -29,8 +29,14 @@ class BondGroup:
             id1, id2 = c1[sel], c2[sel]
         self.prms = prms
         self.name = prms.name
-        self.id1 = np.asarray(id1, np.int64)
-        self.id2 = np.asarray(id2, np.int64)
+        # as ESyS (ParallelInteractionStorage_E::tryInsert): each bond from its lower particle id
+        # to its higher one, a pair bonded twice once, in the order the connections came
+        id1, id2 = np.asarray(id1, np.int64), np.asarray(id2, np.int64)
+        lo, hi = np.minimum(id1, id2), np.maximum(id1, id2)
+        _, first = np.unique(id_keys(lo, hi), return_index=True)
+        keep = np.sort(first)
+        self.id1 = np.ascontiguousarray(lo[keep])
+        self.id2 = np.ascontiguousarray(hi[keep])
         self.n_broken = 0
         self._map_slots(sim)
         if np.any(self.s1 < 0) or np.any(self.s2 < 0):
