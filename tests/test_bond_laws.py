@@ -238,3 +238,12 @@ def test_checkpointer_snapshot_writes_esys_bond_types(tmp_path):
     run_esys_script(snaps / "bond_types.py", tmp_path)
     assert ((tmp_path / "snap_t=10_1.txt").read_text()
             == (snaps / "bond_types_t=10_1.txt").read_text())
+
+
+def test_bonds_run_from_lower_to_higher_id_once():
+    """ESyS's tryInsert: a connection (2, 0) is the bond 0-2; a pair connected twice is one bond."""
+    sim = Simulation(Domain((-10, -10, -10), (10, 10, 10)), 3.0, 0.1, 1e-4, "RotSphere")
+    sim.add_particles([[0, 0, 0], [1.6, 0, 0], [0, 1.5, 0]], [1.0, 0.6, 0.5])
+    sim.add_connections([2, 0, 1, 0], [0, 1, 0, 2], 1)
+    g = sim.add_interaction(RotBondPrms("b", 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1))
+    assert g.id1.tolist() == [0, 0] and g.id2.tolist() == [2, 1]
