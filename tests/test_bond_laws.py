@@ -26,11 +26,15 @@ from engine.laws.short_bond import NRotShortBondPrms
 HERE = Path(__file__).parent
 DATA = HERE / "data" / "esys"
 SAVER_CASES = sorted(p.name for p in DATA.glob("m_*") if (p / "esys_epot.dat").exists())
+#: one case per law in the fast subset, the others slow
+FAST_SAVER_CASES = {"m_rotbond_cluster4_break", "m_shortbond_gap_oblique",
+                    "m_cappedbond_pull_capped_break"}
 FIELDS = ("id", "pos", "vel", "angvel", "force", "torque", "pos_rebuild")
 LAWS = sorted(bond_models.LAWS)
 
 
-@pytest.mark.parametrize("case", SAVER_CASES)
+@pytest.mark.parametrize("case", [c if c in FAST_SAVER_CASES else
+                                  pytest.param(c, marks=pytest.mark.slow) for c in SAVER_CASES])
 def test_energy_and_count_match_esys_field_savers(case, tmp_path):
     run_esys_script(DATA / case / "script.py", tmp_path)
     for ours, theirs in (("epot.dat", "esys_epot.dat"), ("count.dat", "esys_count.dat")):
