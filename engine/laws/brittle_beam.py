@@ -21,6 +21,8 @@ tension): sigma = Fn/Fn_max + Mb/Mb_max, tau = Fs/Fs_max + Mt/Mt_max; the bond b
 sigma > 1 or tau > 1 - sigma. Broken bonds are removed; the pair may then meet through an unbonded
 group (createExclusion).
 Units: E and C are stresses; lengths as the positions.
+The force kernel (brittle_beam_forces, ESyS's CRotBondedInteraction with its order of
+floating-point operations) is also RotBondPrms's (engine/laws/rot_bond.py).
 """
 from __future__ import annotations
 
