@@ -36,8 +36,14 @@ class BondGroup:
             id1, id2 = c1[sel], c2[sel]
         self.prms = prms
         self.name = prms.name
-        self.id1 = np.asarray(id1, np.int64)
-        self.id2 = np.asarray(id2, np.int64)
+        # as ESyS (ParallelInteractionStorage_E::tryInsert): each bond from its lower particle id
+        # to its higher one, a pair bonded twice once, in the order the connections came
+        id1, id2 = np.asarray(id1, np.int64), np.asarray(id2, np.int64)
+        lo, hi = np.minimum(id1, id2), np.maximum(id1, id2)
+        _, first = np.unique(id_keys(lo, hi), return_index=True)
+        keep = np.sort(first)
+        self.id1 = np.ascontiguousarray(lo[keep])
+        self.id2 = np.ascontiguousarray(hi[keep])
         self.n_broken = 0
         self.broken_id1 = np.zeros(0, np.int64)
         self.broken_id2 = np.zeros(0, np.int64)
@@ -51,10 +57,12 @@ class BondGroup:
         x1, x2 = p.pos[self.s1], p.pos[self.s2]
         d0 = min_image_rows(x2 - x1, sim.domain)
         self.d0 = d0
-        self.const = prms.constants(x1, x1 + d0, p.rad[self.s1], p.rad[self.s2],
-                                    sim.domain.two_d)
+        # the partner where the bond sees it: x2 itself unless across the periodic boundary
+        # (so that pos2 - pos1 is exactly x2 - x1, as in ESyS)
+        x2 = np.where(d0 == x2 - x1, x2, x1 + d0)
+        self.const = prms.constants(x1, x2, p.rad[self.s1], p.rad[self.s2], sim.domain.two_d)
         if hasattr(prms, "initial_state"):
-            self.state = prms.initial_state(x1, x1 + d0)
+            self.state = prms.initial_state(x1, x2)
         else:
             self.state = np.zeros((self.id1.shape[0], prms.state_width))
         self.rsum = p.rad[self.s1] + p.rad[self.s2]

@@ -39,6 +39,13 @@ from engine.compat.fieldsavers import (
     TriangleVectorFieldSaverPrms,
     WallVectorFieldSaverPrms,
 )
+from engine.compat.idpairs import (  # noqa: F401 -- esys.lsm names
+    BondInteractionGroup,
+    InteractionGroup,
+    ParticleIdPair,
+    ParticleIdPairSet,
+    ParticleIdPairVector,
+)
 from engine.compat.names import in_section
 from engine.compat.snapshot import CheckPointPrms, TextSnapshotter
 from engine.compat.vec import Vec3
@@ -1608,3 +1615,5 @@ __all__ = [
     "setVerbosity", "setVerbosityLevel", "MeshTagBuildPrms", "MeshGapBuildPrms",
     *prms_classes(), *UNSUPPORTED_NAMES,
 ]
+__all__ += ["InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
+            "ParticleIdPairVector"]

@@ -25,11 +25,7 @@ UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
         # interaction laws and their build parameters
-        "CappedNRotBondPrms", "NRotShortBondPrms", "RotBondPrms",
         "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
-        # interaction-group handles and their id-pair containers
-        "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
-        "ParticleIdPairVector",
         # field savers and their trigger
         "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
         "InteractionVectorFieldSaverPrms", "TaggedInteractionScalarFieldSaverPrms",
