@@ -3,7 +3,8 @@
 
 The ``esys`` package is provided as modules aliased into ``sys.modules`` for the duration of the
 run: ``esys.lsm`` (engine.compat.lsm), ``esys.lsm.util`` (engine.compat.util) and
-``esys.lsm.geometry`` (engine.compat.geometry), with ESyS's own aliases of them
+``esys.lsm.geometry`` (engine.compat.geometry), ``esys.lsm.vis`` with its packages core, povray
+and vtk (engine.compat.vis), with ESyS's own aliases of them
 (``esys.lsm.LsmPy``, ``esys.lsm.util.FoundationPy``, ``esys.lsm.geometry.GeometryPy``). As in
 ESyS, geometry also has util's names, and util the modules it imports (os, sys, subprocess,
 threading, esys). Each ESyS name of the table engine/compat/names.py that a module does not
@@ -101,6 +102,9 @@ def esys_modules() -> dict[str, types.ModuleType]:
         if section == "esys.lsm.util":     # geometry has util's stand-ins too
             for name in in_section(section):
                 geometry.__dict__.setdefault(name, mod.__dict__[name])
+    # esys.lsm.vis (core, povray, vtk): engine/compat/vis.py
+    from engine.compat.vis import vis_modules
+    mods.update(vis_modules())
     # "from esys.lsm import *" also gives ESyS's module names
     lsm.__all__ = [*lsm.__dict__.get("__all__", ()), "LsmPy", "geometry", "util"]
     return mods
