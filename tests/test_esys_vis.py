@@ -6,6 +6,7 @@ the tutorial's with 300 steps instead of 10000 (3 images).
 """
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import stat
@@ -157,6 +158,26 @@ def test_unsupported_parts_raise_one_line(vis, tmp_path, monkeypatch):
         scene.add("a cone")
     with pytest.raises(ValueError, match="RgbColor: red must be"):
         povray.RgbColor(2, 0, 0)
+
+
+def test_every_esys_vis_name_is_implemented_or_raises(vis):
+    """vis_names.json: ESyS 2.3.5's classes and functions of esys.lsm.vis.core/.povray/.vtk."""
+    import engine.compat.vis as impl
+    names = json.loads((DATA / "vis_names.json").read_text())
+    for pkg in ("core", "povray", "vtk"):
+        esys = set(names[f"esys.lsm.vis.{pkg}"])
+        ours = {n for n in impl._CONTENTS[pkg] if callable(impl._CONTENTS[pkg][n])}
+        missing = set(impl._NOT_IMPLEMENTED[pkg])
+        assert not ours & missing
+        assert esys == (ours | missing) & esys, f"{pkg}: {sorted(esys - ours - missing)}"
+        assert missing <= esys, f"{pkg}: not ESyS names {sorted(missing - esys)}"
+        assert ours <= esys, f"{pkg}: not ESyS names {sorted(ours - esys)}"
+        mod = vis[f"esys.lsm.vis.{pkg}"]
+        for n in missing:
+            with pytest.raises(UnsupportedEsysCall, match=f"esys.lsm.vis.{pkg}.{n} is not"):
+                getattr(mod, n)
+    with pytest.raises(UnsupportedEsysCall, match="Camera.SetViewUp .a vtkCamera method"):
+        vis["esys.lsm.vis.vtk"].Scene().getCamera().SetViewUp(0, 1, 0)
 
 
 def test_data_scripts_are_the_tutorials_with_fewer_steps():

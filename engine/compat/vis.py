@@ -720,6 +720,14 @@ class VtkCamera:
     rotatePosn = Camera.rotatePosn
     rotate = Camera.rotate
 
+    def __getattr__(self, attr):
+        # ESyS's vtk Camera passes other calls to its vtkCamera (SetViewUp, Azimuth, ...)
+        if attr[:1].isupper():
+            raise unsupported(f"esys.lsm.vis.vtk Camera.{attr} (a vtkCamera method)",
+                              "dembatch's vtk Camera has setPosn, setLookAt, setZoom, "
+                              "setAngle, rotate and rotatePosn")
+        raise AttributeError(f"vtk Camera has no attribute {attr!r}")
+
     def _view(self, size):
         h = 2.0 * self._scale
         return self.posn, self.lookAt, h * abs(size[0] / size[1]), h
@@ -896,28 +904,34 @@ def _render_vtk(fileName, fmt, w, h, background, spheres, view):
 
 # ------------------------------------------------------------------------------ the modules
 
-#: public names of ESyS 2.3.5's vis packages that dembatch does not implement
+#: public classes and functions of ESyS 2.3.5's vis packages that dembatch does not implement
+#: (tests/data/esys_vis/vis_names.json has them all); using one raises UnsupportedEsysCall
 _NOT_IMPLEMENTED = {
-    "core": ("Arrow", "ArrowExtractor", "Box", "Capsule", "Cone", "Cylinder",
-             "CylinderExtractor", "EdgeData", "EdgeExtractor", "Extractor", "GlyphData",
-             "PointExtractor", "SphereExtractor", "SurfaceData", "TriangulatedSurface"),
-    "povray": ("Arrow", "ArrowExtractor", "Box", "Capsule", "Checker", "Cone", "Cylinder",
-               "CylinderExtractor", "Difference", "EdgeData", "EdgeExtractor", "GlyphData",
-               "Intersection", "Orientation", "Pattern", "Plane", "PointExtractor",
-               "PovRenderer", "Renderer", "Scale", "SphereExtractor", "SurfaceData",
-               "TriangulatedSurface", "Union"),
-    "vtk": ("Arrow", "ArrowExtractor", "Box", "Cone", "Cylinder", "CylinderExtractor",
-            "EdgeData", "EdgeExtractor", "GlyphData", "GlyphExtractor", "PointExtractor",
-            "Renderer", "SphereExtractor", "SurfaceData", "TriangulatedSurface"),
+    "core": ("Arrow", "ArrowExtractor", "Box", "Camera", "Capsule", "CapsuleDisk", "Cone",
+             "Cylinder", "CylinderExtractor", "Disk", "DiskExtractor", "EdgeData",
+             "EdgeExtractor", "Extractor", "GlyphData", "PointExtractor", "Scene",
+             "SphereExtractor", "SurfaceData", "TriangulatedSurface", "TruncatedCone",
+             "raiseExceptionWhenNotImplemented", "raiseNotImplemented"),
+    "povray": ("Arrow", "ArrowExtractor", "BoolOption", "BoolValOption", "Box", "Capsule",
+               "CapsuleDisk", "Checker", "Cone", "Cube", "Cylinder", "CylinderExtractor", "Disk",
+               "DiskExtractor", "DisplayPauseOption", "EdgeData", "EdgeExtractor", "Extractor",
+               "GlyphData", "ListOption", "Option", "Orientation", "Pattern", "Plane",
+               "PointExtractor", "PovProcess", "PovRenderer", "PovSdlInput", "Renderer", "Scale",
+               "SingleOption", "SphereExtractor", "SurfaceData", "TriangulatedSurface",
+               "TruncatedCone", "Union", "raiseNotImplemented", "writeVec"),
+    "vtk": ("Arrow", "ArrowExtractor", "Box", "Cone", "Cube", "Cylinder", "CylinderExtractor",
+            "Disk", "DiskExtractor", "EdgeData", "EdgeExtractor", "FieldMap", "GlyphData",
+            "GlyphExtractor", "PointExtractor", "Renderer", "SphereExtractor", "SurfaceData",
+            "TriangulatedSurface", "computeRotateWxyz", "getVtkDataArrayClass",
+            "raiseNotImplemented"),
 }
-
-_COMMON = {
-    "RgbColor": RgbColor, "Colors": Colors, "findColor": findColor,
-    "ImageFormat": ImageFormat, "PNG": PNG, "PNM": PNM, "RenderDefaults": RenderDefaults,
-    "getFormatFromName": getFormatFromName, "getFormatFromExtension": getFormatFromExtension,
-}
+_COMMON = {"RgbColor": RgbColor, "Colors": Colors, "findColor": findColor,
+           "RenderDefaults": RenderDefaults}
 _CONTENTS = {
-    "core": {**_COMMON, "Sphere": Sphere, "Modifiable": Modifiable, "Modifier": Modifier},
+    "core": {**_COMMON, "Sphere": Sphere, "Modifiable": Modifiable, "Modifier": Modifier,
+             "ImageFormat": ImageFormat, "PNG": PNG, "PNM": PNM,
+             "getFormatFromName": getFormatFromName,
+             "getFormatFromExtension": getFormatFromExtension},
     "povray": {**_COMMON, "Scene": Scene, "Camera": Camera, "LightedCamera": LightedCamera,
                "Sphere": Sphere, "Pigment": Pigment, "Finish": Finish,
                "Background": Background, "LightSource": LightSource,
@@ -929,6 +943,8 @@ _CONTENTS = {
 
 def _module_getattr(pkg: str):
     implemented = ", ".join(sorted(n for n in _CONTENTS[pkg] if n[0].isupper()))
+    if pkg == "core":
+        implemented += "; Scene and Camera are in esys.lsm.vis.povray and .vtk"
 
     def __getattr__(name):
         if name in _NOT_IMPLEMENTED[pkg]:
