@@ -79,10 +79,12 @@ def test_unsupported_method_is_one_line_error(tmp_path):
 
 
 def test_unsupported_module_is_one_line_error(tmp_path):
-    s = _script(tmp_path, "from esys.lsm.vis import povray\n")
+    # esys.lsm.vis is provided (engine/compat/vis.py), its povray package's modules are not
+    s = _script(tmp_path, "from esys.lsm.vis.povray.povRenderer import PovRenderer\n")
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
-    assert r.stderr.strip() == "error: s.py:3: esys.lsm.vis is not supported by dembatch"
+    assert r.stderr.strip() == ("error: s.py:3: module esys.lsm.vis.povray.povRenderer is not "
+                                "supported by dembatch")
 
 
 def test_bad_parameter_is_one_line_error(tmp_path):
