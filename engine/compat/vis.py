@@ -32,7 +32,6 @@ them and what is implemented.
 """
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import subprocess
@@ -793,9 +792,8 @@ def _render_agg(fileName, fmt, w, h, background, spheres, view):
     """The spheres in orthographic projection, drawn with matplotlib's Agg in painter's order
     (far first), each disc in rings shaded ambient + diffuse × cos(normal, light at camera)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.collections import PatchCollection
+    from matplotlib.collections import EllipseCollection
     from matplotlib.figure import Figure
-    from matplotlib.patches import Circle
     posn, lookAt, vw, vh = view
     p, d, r, u = _basis(posn, lookAt)
     fig = Figure(figsize=(w / 100.0, h / 100.0), dpi=100)
@@ -806,25 +804,25 @@ def _render_agg(fileName, fmt, w, h, background, spheres, view):
     ax.set_xlim(-vw / 2, vw / 2)
     ax.set_ylim(-vh / 2, vh / 2)
     ax.set_aspect("auto")
-    rings = 12
-    items = []
-    for c, rad, rgb, (amb, dif) in spheres:
-        rel = c - p
+    if spheres:
+        rel = np.array([c for c, *_ in spheres]) - p
+        rad = np.array([s[1] for s in spheres])
+        rgb = np.array([s[2] for s in spheres], dtype=float)
+        amb, dif = np.array([s[3] for s in spheres], dtype=float).T
         depth = rel @ d
-        if depth + rad <= 0:                # behind the camera plane
-            continue
-        items.append((depth, rel @ r, rel @ u, rad, np.asarray(rgb), amb, dif))
-    items.sort(key=lambda t: -t[0])
-    patches, colours = [], []
-    for _, x, y, rad, rgb, amb, dif in items:
-        for k in range(rings):
-            rho = 1.0 - k / rings             # ring k covers rho .. rho - 1/rings
-            cos = math.sqrt(max(0.0, 1.0 - (rho - 0.5 / rings) ** 2))
-            patches.append(Circle((x, y), rad * rho))
-            colours.append(np.clip(rgb * (amb + dif * cos), 0.0, 1.0))
-    if patches:
-        ax.add_collection(PatchCollection(patches, facecolors=colours, edgecolors="none",
-                                          antialiased=True))
+        keep = np.nonzero(depth + rad > 0)[0]           # not behind the camera plane
+        order = keep[np.argsort(-depth[keep], kind="stable")]
+        rings = 12
+        rho = 1.0 - np.arange(rings) / rings             # ring k covers rho_k .. rho_k - 1/rings
+        cos = np.sqrt(np.clip(1.0 - (rho - 0.5 / rings) ** 2, 0.0, None))
+        shade = amb[order, None] + dif[order, None] * cos[None, :]      # (spheres, rings)
+        colours = np.clip(rgb[order, None, :] * shade[:, :, None], 0.0, 1.0).reshape(-1, 3)
+        diam = (2.0 * rad[order, None] * rho[None, :]).ravel()
+        xy = np.repeat(np.stack([rel[order] @ r, rel[order] @ u], axis=1), rings, axis=0)
+        ax.add_collection(EllipseCollection(diam, diam, np.zeros_like(diam), units="xy",
+                                            offsets=xy, offset_transform=ax.transData,
+                                            facecolors=colours, edgecolors="none",
+                                            antialiased=True))
     _write_canvas(fig, fileName, fmt)
 
 
