@@ -847,11 +847,15 @@ def _write_rgb(rgb, fileName, fmt):
 
 
 def _render_vtk(fileName, fmt, w, h, background, spheres, view):
-    """VTK off-screen: one actor per sphere (10×10 sphere source, as ESyS), parallel
-    projection with the camera's position, focal point and parallel scale."""
+    """VTK off-screen: the spheres as glyphs of one 10×10 sphere source (ESyS's resolution),
+    scaled by radius and coloured per sphere, in parallel projection with the camera's
+    position, focal point and parallel scale."""
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     import vtkmodules.vtkRenderingOpenGL2  # noqa: F401  (the OpenGL back end)
-    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkPolyData
+    from vtkmodules.vtkFiltersCore import vtkGlyph3D
     from vtkmodules.vtkFiltersSources import vtkSphereSource
     from vtkmodules.vtkRenderingCore import (
         vtkActor,
@@ -864,17 +868,40 @@ def _render_vtk(fileName, fmt, w, h, background, spheres, view):
     _, d, r, u = _basis(posn, lookAt)
     ren = vtkRenderer()
     ren.SetBackground(*(float(c) for c in background))
-    for c, rad, rgb, _ in spheres:
+    if spheres:
+        pts = vtkPoints()
+        pts.SetData(numpy_to_vtk(np.array([c for c, *_ in spheres], dtype=float), deep=True))
+        cloud = vtkPolyData()
+        cloud.SetPoints(pts)
+        radius = numpy_to_vtk(np.array([s[1] for s in spheres], dtype=float), deep=True)
+        radius.SetName("radius")
+        rgb = np.clip(np.round(np.array([s[2] for s in spheres], dtype=float) * 255), 0, 255)
+        colour = numpy_to_vtk(rgb.astype(np.uint8), deep=True)
+        colour.SetName("colour")
+        cloud.GetPointData().AddArray(radius)
+        cloud.GetPointData().AddArray(colour)
+        cloud.GetPointData().SetActiveScalars("radius")
         src = vtkSphereSource()
-        src.SetCenter(*c)
-        src.SetRadius(rad)
+        src.SetRadius(1.0)
         src.SetPhiResolution(10)
         src.SetThetaResolution(10)
+        glyph = vtkGlyph3D()
+        glyph.SetSourceConnection(src.GetOutputPort())
+        glyph.SetInputData(cloud)
+        glyph.SetScaleModeToScaleByScalar()
+        glyph.SetScaleFactor(1.0)
+        glyph.SetColorModeToColorByScalar()
+        glyph.OrientOff()
+        glyph.Update()
+        out = glyph.GetOutput()
         mapper = vtkPolyDataMapper()
-        mapper.SetInputConnection(src.GetOutputPort())
+        mapper.SetInputData(out)
+        mapper.SetScalarModeToUsePointFieldData()
+        mapper.SelectColorArray("colour")
+        mapper.SetColorModeToDirectScalars()
+        mapper.ScalarVisibilityOn()
         actor = vtkActor()
         actor.SetMapper(mapper)
-        actor.GetProperty().SetColor(*rgb)
         ren.AddActor(actor)
     cam = ren.GetActiveCamera()
     cam.ParallelProjectionOn()
@@ -895,9 +922,9 @@ def _render_vtk(fileName, fmt, w, h, background, spheres, view):
     grab.Update()
     img = grab.GetOutput()
     nx, ny, _ = img.GetDimensions()
-    rgb = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[::-1, :, :3]
+    pix = vtk_to_numpy(img.GetPointData().GetScalars()).reshape(ny, nx, -1)[::-1, :, :3]
     win.Finalize()
-    _write_rgb(np.ascontiguousarray(rgb, dtype=np.uint8), fileName, fmt)
+    _write_rgb(np.ascontiguousarray(pix, dtype=np.uint8), fileName, fmt)
 
 
 # ------------------------------------------------------------------------------ the modules
