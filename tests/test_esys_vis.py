@@ -143,6 +143,8 @@ def test_unsupported_parts_raise_one_line(vis, tmp_path, monkeypatch):
         ns: dict = {}
         exec("from esys.lsm.vis import povray, vtk", ns)
         assert ns["povray"].Scene is povray.Scene
+        exec("import esys.lsm.vis\nscene = esys.lsm.vis.povray.Scene", ns)
+        assert ns["scene"] is povray.Scene
     finally:
         restore_modules(saved)
     scene = _two_sphere_scene(vis)

@@ -105,6 +105,7 @@ def esys_modules() -> dict[str, types.ModuleType]:
     # esys.lsm.vis (core, povray, vtk): engine/compat/vis.py
     from engine.compat.vis import vis_modules
     mods.update(vis_modules())
+    lsm.vis = mods["esys.lsm.vis"]      # "import esys.lsm.vis" then esys.lsm.vis.povray...
     # "from esys.lsm import *" also gives ESyS's module names
     lsm.__all__ = [*lsm.__dict__.get("__all__", ()), "LsmPy", "geometry", "util"]
     return mods
