@@ -73,6 +73,27 @@ def test_pov_scene_text_is_esys(vis):
     assert text == (DATA / "bingle_vis_snap_0000.pov").read_text()
 
 
+def test_pov_scene_text_with_modifiers_is_esys(vis):
+    """tests/data/esys_vis/make_scene_sdl.py's scene: Finish, Pigment with transmit, a grey
+    background, a moved and zoomed camera, 640×480."""
+    povray = vis["esys.lsm.vis.povray"]
+    Vec3 = vis["esys.lsm.util"].Vec3
+    scene = povray.Scene()
+    scene.setBackground(povray.Colors.Gray50)
+    a = povray.Sphere(Vec3(1.25, -0.5, 2.0), 0.75)
+    a.apply(povray.Colors.Red)
+    a.apply(povray.Finish())
+    b = povray.Sphere(Vec3(-3.0, 1.0 / 3.0, 0.1), 1.2)
+    b.apply([povray.Pigment(povray.Colors.SkyBlue, transmit=0.3), povray.Finish(ambient=0.3)])
+    scene.add(a)
+    scene.add(b)
+    cam = scene.getCamera()
+    cam.setPosn(Vec3(10, 5, 20))
+    cam.setLookAt(Vec3(0, 0.5, 0))
+    cam.setZoom(0.25)
+    assert scene.getSdl((640, 480)) == (DATA / "scene_modifiers.pov").read_text()
+
+
 def test_povray_called_with_esys_arguments(vis, tmp_path, monkeypatch, capsys):
     """A stand-in povray on PATH records its arguments and writes the image."""
     bindir = tmp_path / "bin"
