@@ -617,6 +617,11 @@ class _SceneBase:
         self._render(str(fileName), fmt, w, h)
 
     def _spheres(self):
+        """(centre, radius, rgb, (ambient, diffuse)) of each sphere, for the fallbacks."""
+        if any(isinstance(m, Pigment) and m.transmit > 0.0
+               for o in self.objectList for m in o.getModifierList()):
+            from engine.compat.lsm import _note
+            _note("Pigment(transmit=...) is drawn opaque without POV-Ray")
         return [(np.asarray(tuple(s.getCenter()), dtype=float), float(s.getRadius()),
                  s._colour(), s._finish()) for s in self.objectList]
 
