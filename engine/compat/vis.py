@@ -18,17 +18,20 @@ only on rank 0 under MPI. Which renderer draws it:
   in world units), and ``povray +Q9 +A0.1 -D -P +H<h> +W<w> +I<scene> +F<N|P> +O<file> +GA``
   is run (ESyS's arguments). Without povray on PATH: matplotlib's Agg, drawing the spheres
   of the same orthographic view (painter's order, each disc shaded in rings by POV-Ray's
-  default finish, ambient 0.1 + diffuse 0.6 × cos, the light at the camera).
+  default finish, ambient 0.1 + diffuse 0.6 × cos, the light at the camera; a Finish's ambient
+  and diffuse are used, its reflection, specular and roughness are POV-Ray's only, and a
+  Pigment's transmit is drawn opaque, with a one-line note).
 - ``vtk`` package: VTK off-screen when the ``vtk`` Python package is importable (parallel
   projection, ESyS's 10×10 sphere sources, visible height 2/zoom), otherwise matplotlib's Agg
-  with the same view.
+  with the same view. (ESyS's own vtk package calls VTK 5's API, SetInput, gone since VTK 6.)
 
-The first image from each renderer prints one line on stderr saying which drew it.
-``offScreen=False`` and ``interactive=True`` (a window on screen) cannot be honoured by a batch
-run: the image is written off-screen and a one-line note says so. The other shapes, modifiers
-and extractors of ESyS's vis packages (Box, Cylinder, Cone, Arrow, Capsule, Plane, Checker,
-the extractors, TriangulatedSurface, ...) raise a one-line ``UnsupportedEsysCall`` naming
-them and what is implemented.
+A povray that fails raises a one-line RuntimeError with its last message line (ESyS carries on
+without the image). The first image from each renderer prints one line on stderr saying which
+drew it. ``offScreen=False`` and ``interactive=True`` (a window on screen) cannot be honoured by
+a batch run: the image is written off-screen and a one-line note says so. The other shapes,
+modifiers and extractors of ESyS's vis packages (Box, Cylinder, Cone, Arrow, Capsule, Plane,
+Checker, the extractors, TriangulatedSurface, ...) raise a one-line ``UnsupportedEsysCall``
+naming them and what is implemented.
 """
 from __future__ import annotations
 
