@@ -115,6 +115,19 @@ def test_povray_called_with_esys_arguments(vis, tmp_path, monkeypatch, capsys):
     assert capsys.readouterr().err.count("esys.lsm.vis: images rendered with POV-Ray") == 1
 
 
+def test_povray_failure_is_one_line(vis, tmp_path, monkeypatch):
+    bindir = tmp_path / "bin"
+    bindir.mkdir()
+    fake = bindir / "povray"
+    fake.write_text('#!/bin/sh\necho "Parse Error: No objects in scene." >&2\nexit 1\n')
+    fake.chmod(fake.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("PATH", str(bindir))
+    with pytest.raises(RuntimeError, match=r"^povray failed to render .*a\.png \(exit 1\): "
+                                           r"Parse Error: No objects in scene\.$"):
+        _two_sphere_scene(vis).render(offScreen=True, fileName=str(tmp_path / "a.png"),
+                                      size=[80, 60])
+
+
 def test_fallback_renderer_without_povray(vis, tmp_path, monkeypatch, capsys):
     """PATH without povray: matplotlib's Agg draws the same view; spheres where ESyS has them."""
     monkeypatch.setenv("PATH", _no_povray_path(tmp_path))
