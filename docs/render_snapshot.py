@@ -4,7 +4,8 @@
 
 The particles are drawn as spheres of their radius, coloured by a point field of the
 ``dembatch vtk`` files (default ``broken bonds``: how many of the particle's bonds have broken —
-the cracks; e.g. ``displacement`` colours by its magnitude); the last snapshot unless --step.
+the cracks; ``broken fraction``: the fraction of its bonds broken; e.g. ``displacement`` colours
+by its magnitude); the last snapshot unless --step.
 Needs ``pip install vtk`` (the test extra). Two views side by side: the front (x-y) and the
 side (z-y).
 """
@@ -47,7 +48,13 @@ def main(argv=None) -> None:
     a = ap.parse_args(argv)
     r = SnapshotReader(a.job / "snapshots.h5")
     step = int(r.steps[-1]) if a.step is None else a.step
-    pos, pd, *_ = job_frame(r.snapshot(step), r.bond_groups, r.rotational)
+    snap = r.snapshot(step)
+    pos, pd, *_ = job_frame(snap, r.bond_groups, r.rotational)
+    if a.field == "broken fraction":        # of the particle's bonds, broken by then
+        total = np.zeros(pos.shape[0])
+        for col in ("bond_id1", "bond_id2"):
+            np.add.at(total, np.searchsorted(snap["id"], snap[col]), 1.0)
+        pd[a.field] = pd["broken bonds"] / np.maximum(total, 1.0)
     values = np.asarray(pd[a.field], np.float64)
     if values.ndim == 2:
         values = np.linalg.norm(values, axis=1)
