@@ -167,7 +167,9 @@ snapshot_every = 250
 def test_kill9_and_resume_give_the_same_snapshots(tmp_path):
     exp = tmp_path / "snap"
     exp.mkdir()
-    (exp / "experiment.toml").write_text(TINY)
+    (exp / "experiment.toml").write_text(TINY.replace('"time.steps" = 6000',
+                                                      '"time.steps" = 12000').replace(
+        "snapshot_every = 250", "snapshot_every = 500"))
     ref, root = tmp_path / "ref", tmp_path / "jobs"
     for r in (ref, root):
         assert cli("submit", str(exp), "--scheduler", "none", root=r).returncode == 0
@@ -177,11 +179,11 @@ def test_kill9_and_resume_give_the_same_snapshots(tmp_path):
     deadline = time.time() + 300
     while (state(root / "job1").get("checkpoint_step") or 0) < 2000 and time.time() < deadline:
         time.sleep(0.02)
-    time.sleep(random.uniform(0.2, 1.5))          # somewhere between two checkpoints
+    time.sleep(random.uniform(0.05, 0.5))         # somewhere between two checkpoints
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     killed_at = json.loads((root / "job1" / "state.json").read_text())["checkpoint_step"]
-    assert killed_at < 6000
+    assert killed_at < 12000
     r = cli("resume", "job1", root=root)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "resuming from" in (root / "job1" / "log.txt").read_text()
@@ -190,9 +192,22 @@ def test_kill9_and_resume_give_the_same_snapshots(tmp_path):
     assert want["attrs"].pop("meta") and got["attrs"].pop("meta")   # (the same job id, hash)
     assert got == want
     assert SnapshotReader(root / "job1" / "snapshots.h5").steps.tolist() == list(
-        range(0, 6001, 250))
-    last = SnapshotReader(ref / "job1" / "snapshots.h5").snapshot(6000)
+        range(0, 12001, 500))
+    last = SnapshotReader(ref / "job1" / "snapshots.h5").snapshot(12000)
     assert (last["bond_broken"] >= 0).any()
+    # a resume from an older checkpoint than the snapshots reach (the newest one lost): the
+    # file is cut back to it and the run takes them again
+    ckpts = sorted((ref / "job1").glob("ckpt_*.h5"))
+    assert [c.name for c in ckpts] == ["ckpt_000000011000.h5", "ckpt_000000012000.h5"]
+    ckpts[-1].unlink()
+    st = json.loads((ref / "job1" / "state.json").read_text())
+    (ref / "job1" / "state.json").write_text(json.dumps(dict(st, status="interrupted")))
+    r = cli("resume", "job1", root=ref)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "resuming from ckpt_000000011000.h5" in (ref / "job1" / "log.txt").read_text()
+    again = _contents(ref / "job1" / "snapshots.h5")
+    again["attrs"].pop("meta")
+    assert again == want
 
 
 @pytest.mark.slow
