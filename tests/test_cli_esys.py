@@ -73,13 +73,17 @@ def test_wrong_arguments_are_one_line_error(tmp_path):
 
 
 def test_unsupported_method_is_one_line_error(tmp_path):
+    from engine.compat.names import in_section
+    listed = sorted(in_section("esys.lsm.LsmMpi"))
+    if not listed:
+        pytest.skip("every LsmMpi method of ESyS 2.3.5 is implemented")
     s = _script(tmp_path, "sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])\n"
-                          "sim.visitRefStressPairs2d(None)\n")
+                          f"sim.{listed[0]}(None)\n")
     r = dembatch("esys", str(s), cwd=tmp_path)
     assert r.returncode == 1
     assert r.stderr.strip().splitlines() == [
-        "error: s.py:4: LsmMpi.visitRefStressPairs2d is not supported by dembatch: not yet "
-        "implemented (next issue: interaction groups / field savers)"]
+        f"error: s.py:4: LsmMpi.{listed[0]} is not supported by dembatch: "
+        f"{in_section('esys.lsm.LsmMpi')[listed[0]]}"]
 
 
 def test_unsupported_module_is_one_line_error(tmp_path):
