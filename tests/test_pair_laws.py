@@ -35,10 +35,16 @@ def _state(sim):
 @pytest.mark.parametrize("law", LAWS)
 def test_law_settles_a_heap(law):
     sim = pair_models.build(law)
-    sim.run(1500)
     p = sim.particles
+
+    def kinetic():
+        return float((p.mass * (p.vel ** 2).sum(axis=1)).sum())
+    sim.run(500)
+    early = kinetic()
+    sim.run(1000)
     assert p.pos[:, 1].min() > 0.0                                  # held up by the floor
-    assert np.abs(p.vel).max() < 1.0                                # and settling
+    assert kinetic() < 0.25 * early                                 # and settling (a single
+    # rattler's speed is chaotic: the whole heap's kinetic energy is not)
     if law == "NRotElasticSphereBodyPrms":
         b = sim.sphere_body("ball")
         gap = np.linalg.norm(p.pos - b.centre, axis=1) - b.radius - p.rad
