@@ -27,6 +27,7 @@ from engine.laws import prms_classes
 from engine.loaders import ServoWallLoader, WallLoader
 from engine.neighbours import pair_keys, slots_of_ids
 from engine.pairs import prms_of
+from engine.particles import THERMAL_DEFAULTS
 from engine.savers import Saver, Schedule
 from engine.simulation import Simulation
 
@@ -59,6 +60,7 @@ def save_checkpoint(sim: Simulation, path: str, scenario: str = "", meta: dict |
                         "engine_version": __version__, "scenario": scenario,
                         "step": sim.step, "time": sim.time, "dt": sim.dt,
                         "particle_type": sim.particle_type, "started": sim.started,
+                        "heat_step": bool(getattr(sim, "heat_step", False)),
                         "needs_rebuild": sim._needs_rebuild, "n_removed": sim.n_removed,
                         "removed_mass": sim.removed_mass,
                         "meta": json.dumps(meta or {}), "rng": "none (the engine draws no "
@@ -206,10 +208,18 @@ def _load(f, path, scenario):
     sim = Simulation(domain, float(nba["grid_spacing"]), float(nba["verlet_dist"]),
                      float(f.attrs["dt"]), str(f.attrs["particle_type"]))
     p = sim.particles
+    thermal = (*THERMAL_DEFAULTS, "expansion", "angvel_t")
     for field in p.all_fields():
+        if field in thermal and f"particles/{field}" not in f:
+            continue            # a checkpoint from before the thermal fields: filled below
         arr = _need(f, path, f"particles/{field}")[()]
         setattr(p, field, np.ascontiguousarray(arr))
     n = p.n
+    for field in thermal:
+        if f"particles/{field}" not in f:
+            default = THERMAL_DEFAULTS.get(field, 0.0)
+            setattr(p, field, p.rad.copy() if field == "rad_ini" else
+                    np.full((n, 3) if field in ("expansion", "angvel_t") else n, default))
     for field in p.all_fields():
         if getattr(p, field).shape[0] != n:
             raise CheckpointError(f"{path}: particles/{field} has {getattr(p, field).shape[0]} "
@@ -283,6 +293,7 @@ def _load(f, path, scenario):
         if spec.get("spec"):
             b, e, i = spec["schedule"]
             sim.savers.append(Saver(spec["name"], spec["spec"], Schedule(b, e, i), None))
+    sim.heat_step = bool(f.attrs.get("heat_step", False))
     sim.step = int(f.attrs["step"])
     sim.n_removed = int(f.attrs["n_removed"])
     sim.removed_mass = float(f.attrs.get("removed_mass", 0.0))

@@ -12,7 +12,11 @@ import numpy as np
 #: ESyS-Particle takes pi as this literal in setParticleDensity.
 ESYS_PI = 3.141592654
 
-PARTICLE_TYPES = ("NRotSphere", "RotSphere")
+PARTICLE_TYPES = ("NRotSphere", "RotSphere", "RotThermalSphere")
+
+#: the thermal fields (engine/thermal.py) and the value a new particle has (None: its radius)
+THERMAL_DEFAULTS = {"temperature": 0.0, "temperature_ini": 0.0, "heat_capacity": 0.0,
+                    "rad_ini": None, "heat_frict": 0.0, "heat_trans": 0.0}
 
 
 class Particles:
@@ -32,11 +36,16 @@ class Particles:
       dynamic        bool (n,)     False: position and velocity frozen (ESyS setParticleNonDynamic
                                    / setParticleNonTranslational)
       rotates        bool (n,)     False: orientation and angular velocity frozen
+    RotThermalSphere particles (engine/thermal.py) also use:
+      temperature, temperature_ini, heat_capacity, rad_ini, heat_frict, heat_trans  float64 (n,)
+      expansion      float64 (n,3)  expansion coefficients a0, a1, a2
+      angvel_t       float64 (n,3)  angular velocity at the full step (the integrator's w_t)
     """
 
     int_fields = ("id", "tag")
-    scalar_fields = ("rad", "mass", "inv_mass", "inertia", "inv_inertia")
-    vector_fields = ("pos", "vel", "force", "pos0", "pos_rebuild", "circ_shift", "angvel", "torque")
+    scalar_fields = ("rad", "mass", "inv_mass", "inertia", "inv_inertia", *THERMAL_DEFAULTS)
+    vector_fields = ("pos", "vel", "force", "pos0", "pos_rebuild", "circ_shift", "angvel", "torque",
+                     "expansion", "angvel_t")
     flag_fields = ("dynamic", "rotates")
 
     def __init__(self, n: int = 0):
@@ -60,9 +69,10 @@ class Particles:
                 + ("quat",))
 
     def append(self, ids, pos, rad, mass, tag=None, vel=None, angvel=None, quat=None,
-               inertia=None, pos0=None) -> None:
+               inertia=None, pos0=None, thermal=None) -> None:
         """Append particles; ``mass`` and ``inertia`` as given (inertia default 0.4 m r^2);
-        ``pos0`` (the initial positions) defaults to ``pos``."""
+        ``pos0`` (the initial positions) defaults to ``pos``; ``thermal``: {field: values} of
+        the thermal fields (THERMAL_DEFAULTS and "expansion"; the rest take their defaults)."""
         ids = np.atleast_1d(np.asarray(ids, dtype=np.int64))
         m = ids.shape[0]
         pos = np.asarray(pos, dtype=np.float64).reshape(m, 3)
@@ -98,7 +108,19 @@ class Particles:
             "pos_rebuild": pos.copy(), "circ_shift": np.zeros((m, 3)), "angvel": angvel,
             "torque": np.zeros((m, 3)), "quat": quat,
             "dynamic": np.ones(m, np.bool_), "rotates": np.ones(m, np.bool_),
+            "angvel_t": np.zeros((m, 3)), "expansion": np.zeros((m, 3)),
         }
+        thermal = dict(thermal or {})
+        unknown = set(thermal) - set(THERMAL_DEFAULTS) - {"expansion"}
+        if unknown:
+            raise ValueError(f"unknown thermal particle field {sorted(unknown)[0]!r} (known: "
+                             f"{', '.join([*THERMAL_DEFAULTS, 'expansion'])})")
+        for f, default in THERMAL_DEFAULTS.items():
+            v = thermal.get(f, rad if default is None else default)
+            new[f] = np.broadcast_to(np.asarray(v, np.float64), (m,)).copy()
+        if "expansion" in thermal:
+            new["expansion"] = np.broadcast_to(np.asarray(thermal["expansion"], np.float64),
+                                               (m, 3)).copy()
         for f, v in new.items():
             setattr(self, f, np.ascontiguousarray(np.concatenate([getattr(self, f), v])))
 

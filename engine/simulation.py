@@ -9,7 +9,8 @@ One step (``step_once``), as ESyS-Particle 2.3.5 does it:
   3. forces and torques are zeroed, then computed by category — wall groups, body forces, pair
      laws, damping (LinDamping before RotDamping) — and within a category in the ASCII order of
      the groups' names (ESyS keeps each category in a name-keyed map);
-  4. integration (integrate.py);
+  4. integration (integrate.py; RotThermalSphere: engine/thermal.py, and its heat step when
+     ``heat_step`` is set);
   5. savers, then post-step runnables.
 """
 from __future__ import annotations
@@ -23,6 +24,7 @@ from engine.laws import CATEGORIES, Context, law_of
 from engine.neighbours import ID_LIMIT, NeighbourList, wrap_periodic_x
 from engine.pairs import PairGroup, prms_of
 from engine.particles import PARTICLE_TYPES, Particles
+from engine.thermal import heat_step, integrate_vi
 
 
 def _itself(prms, sim):
@@ -56,7 +58,10 @@ class Simulation:
             raise ValueError(f"time step size dt must be > 0, got {dt!r}")
         self.domain = domain
         self.particle_type = particle_type
-        self.rotational = particle_type == "RotSphere"
+        self.rotational = particle_type in ("RotSphere", "RotThermalSphere")
+        #: RotThermalSphere: run the heat step of ESyS's source after each integration
+        #: (engine/thermal.py; ESyS 2.3.5's binary never runs it, so False follows it)
+        self.heat_step = False
         self.dt = float(dt)
         self.particles = Particles()
         if domain.periodic_x and grid_spacing > 0:
@@ -143,15 +148,23 @@ class Simulation:
         return self.step * self.dt
 
     def set_dt(self, dt: float) -> None:
+        """A new time step size (ESyS setTimeStepSize); groups with ``on_dt_changed(dt)``
+        hear of it (ESyS's thermal friction keeps the one set after it was made)."""
         if not isinstance(dt, (int, float)) or not dt > 0:
             raise ValueError(f"time step size dt must be > 0, got {dt!r}")
         self.dt = float(dt)
+        for g in self.all_groups():
+            hook = getattr(g, "on_dt_changed", None)
+            if hook is not None:
+                hook(self.dt)
 
     def add_particles(self, pos, rad, mass=None, ids=None, tags=None, vel=None, angvel=None,
-                      inertia=None, quat=None, pos0=None) -> None:
-        """Add particles. mass defaults to r^3 (ESyS's SimpleSphere); inertia to 0.4 m r^2;
-        quat to the identity; pos0 (initial positions) to pos. Added once the run has started,
-        they take part after the next neighbour rebuild (``refresh()`` makes it now)."""
+                      inertia=None, quat=None, pos0=None, thermal=None) -> None:
+        """Add particles. mass defaults to r^3 (ESyS's SimpleSphere); inertia to 0.4 m r^2
+        (0.5 m r^2 for RotThermalSphere); quat to the identity; pos0 (initial positions) to pos;
+        ``thermal``: {field: values} of the thermal fields (Particles.append). Added once the
+        run has started, they take part after the next neighbour rebuild (``refresh()`` makes
+        it now)."""
         pos = np.atleast_2d(np.asarray(pos, dtype=np.float64))
         m = pos.shape[0]
         if pos.shape[1] != 3 or not np.all(np.isfinite(pos)):
@@ -170,8 +183,10 @@ class Simulation:
                              f"domain {self.domain.lo} .. {self.domain.hi}")
         if mass is None:
             mass = rad ** 3
+        if inertia is None and self.particle_type == "RotThermalSphere":
+            inertia = 0.5 * np.asarray(mass, np.float64) * rad * rad
         self.particles.append(ids, pos, rad, mass, tag=tags, vel=vel, angvel=angvel,
-                              inertia=inertia, quat=quat, pos0=pos0)
+                              inertia=inertia, quat=quat, pos0=pos0, thermal=thermal)
         self._grow_init_extent(pos, rad)
         ids_now = self.particles.id
         if ids_now.shape[0] > 1 and np.any(ids_now[1:] < ids_now[:-1]):
@@ -460,6 +475,8 @@ class Simulation:
         if t is not None:
             t.mark("ForceCalculation")
         self._integrate()
+        if self.heat_step and self.particle_type == "RotThermalSphere":
+            self._heat_step()
         if t is not None:
             t.mark("Integration")
         for s in self.savers:
@@ -478,9 +495,19 @@ class Simulation:
         return self._needs_rebuild or self.neighbours.needs_rebuild(p.pos[:n],
                                                                     p.pos_rebuild[:n])
 
+    def _heat_step(self) -> None:
+        """The heat step of ESyS's source (engine/thermal.py)."""
+        heat_step(self)
+
     def _integrate(self) -> None:
-        """Integration of the particles this process owns (integrate.py)."""
+        """Integration of the particles this process owns (integrate.py; engine/thermal.py
+        for RotThermalSphere)."""
         p, n = self.particles, self.n_owned
+        if self.particle_type == "RotThermalSphere":
+            integrate_vi(p.pos[:n], p.vel[:n], p.force[:n], p.inv_mass[:n], p.quat[:n],
+                         p.angvel[:n], p.angvel_t[:n], p.torque[:n], p.inv_inertia[:n],
+                         p.rotates[:n], self.dt, self.domain.two_d)
+            return
         if self.rotational:
             integrate_rotation(p.quat[:n], p.angvel[:n], p.torque[:n], p.inv_inertia[:n],
                                p.rotates[:n], self.dt, self.domain.two_d)

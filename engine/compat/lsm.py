@@ -396,13 +396,96 @@ class RotSphere(_Particle):
         self._quat = _quat_in(quat, "setOrientation: orientation")
 
 
+class RotThermalSphere(RotSphere):
+    """ESyS RotThermalSphere(id, posn, radius, mass) ("EXPERIMENTAL" there): a rotational
+    sphere with a temperature, an equilibrium temperature and radius, a heat capacity (Cp)
+    and expansion coefficients; moment of inertia 0.5 m r^2, integrated as engine/thermal.py
+    says. ESyS 2.3.5 never changes the temperatures during a run (engine/thermal.py)."""
+
+    def _set(self, pid, tag, pos, rad, mass, vel=(0.0, 0.0, 0.0), pos0=None,
+             force=(0.0, 0.0, 0.0), angvel=(0.0, 0.0, 0.0), quat=(1.0, 0.0, 0.0, 0.0),
+             torque=(0.0, 0.0, 0.0), inertia=None, temperature=0.0, temperature_ini=0.0,
+             heat_capacity=0.0, rad_ini=None, expansion=(0.0, 0.0, 0.0)):
+        super()._set(pid, tag, pos, rad, mass, vel, pos0, force, angvel, quat, torque,
+                     0.5 * mass * rad * rad if inertia is None else inertia)
+        self._temperature = temperature
+        self._temperature_ini = temperature_ini
+        self._cp = heat_capacity
+        self._rad_ini = rad if rad_ini is None else rad_ini
+        self._expansion = tuple(expansion)
+
+    def thermal_state(self) -> dict:
+        """The particle's thermal fields as engine/particles.py names them."""
+        return {"temperature": self._temperature, "temperature_ini": self._temperature_ini,
+                "heat_capacity": self._cp, "rad_ini": self._rad_ini,
+                "expansion": self._expansion}
+
+    def getTemperature(self):
+        return self._temperature
+
+    def setTemperature(self, t):
+        """Sets the temperature and the equilibrium temperature (as ESyS does)."""
+        self._temperature = self._temperature_ini = _float(t, "setTemperature: temperature")
+
+    def getEquilibTemperature(self):
+        return self._temperature_ini
+
+    def setEquilibTemperature(self, t):
+        self._temperature_ini = _float(t, "setEquilibTemperature: temperature")
+
+    def getEquilibRadius(self):
+        return self._rad_ini
+
+    def setEquilibRadius(self, r):
+        self._rad_ini = _float(r, "setEquilibRadius: radius")
+
+    def getCp(self):
+        return self._cp
+
+    def setCp(self, cp):
+        self._cp = _float(cp, "setCp: Cp")
+
+    def _coeff(self, k):
+        return self._expansion[k]
+
+    def _set_coeff(self, k, v, who):
+        e = list(self._expansion)
+        e[k] = _float(v, f"{who}: coefficient")
+        self._expansion = tuple(e)
+
+    def getExpansionCoeff0(self):
+        return self._coeff(0)
+
+    def getExpansionCoeff1(self):
+        return self._coeff(1)
+
+    def getExpansionCoeff2(self):
+        return self._coeff(2)
+
+    def setExpansionCoeff0(self, v):
+        self._set_coeff(0, v, "setExpansionCoeff0")
+
+    def setExpansionCoeff1(self, v):
+        self._set_coeff(1, v, "setExpansionCoeff1")
+
+    def setExpansionCoeff2(self, v):
+        self._set_coeff(2, v, "setExpansionCoeff2")
+
+
 def _particle_copy(cls, p: dict, k: int):
     """The particle ``k`` of the gathered arrays ``p`` as an ESyS particle object."""
     obj = cls.__new__(cls)
     args = (int(p["id"][k]), int(p["tag"][k]), tuple(p["pos"][k].tolist()), float(p["rad"][k]),
             float(p["mass"][k]), tuple(p["vel"][k].tolist()), tuple(p["pos0"][k].tolist()),
             tuple(p["force"][k].tolist()))
-    if cls is RotSphere:
+    if cls is RotThermalSphere:
+        obj._set(*args, angvel=tuple(p["angvel"][k].tolist()), quat=tuple(p["quat"][k].tolist()),
+                 torque=tuple(p["torque"][k].tolist()), inertia=float(p["inertia"][k]),
+                 temperature=float(p["temperature"][k]),
+                 temperature_ini=float(p["temperature_ini"][k]),
+                 heat_capacity=float(p["heat_capacity"][k]), rad_ini=float(p["rad_ini"][k]),
+                 expansion=tuple(p["expansion"][k].tolist()))
+    elif cls is RotSphere:
         obj._set(*args, angvel=tuple(p["angvel"][k].tolist()), quat=tuple(p["quat"][k].tolist()),
                  torque=tuple(p["torque"][k].tolist()), inertia=float(p["inertia"][k]))
     else:
@@ -917,12 +1000,16 @@ class LsmMpi:
 
     _FIELDS = ("id", "pos", "rad", "mass", "tag", "vel", "pos0", "force")
     _ROT_FIELDS = ("angvel", "quat", "torque", "inertia")
+    _THERMAL_FIELDS = ("temperature", "temperature_ini", "heat_capacity", "rad_ini",
+                       "expansion")
 
     def _particles(self, fields=None):
         """(particle arrays in id order, inner mask) of the whole simulation, on every rank."""
         sim = self._engine()
         if fields is None:
             fields = self._FIELDS + (self._ROT_FIELDS if sim.rotational else ())
+            if sim.particle_type == "RotThermalSphere":
+                fields += self._THERMAL_FIELDS
         return sim.gather_particles(fields)
 
     def _flush_if_pending(self) -> None:
@@ -946,12 +1033,21 @@ class LsmMpi:
                 raise ValueError(f"createParticle: particle {pid}: mass must be > 0, got {m!r}")
         sim = self._sim
         rot = sim.rotational
+        thermal = None
+        if sim.particle_type == "RotThermalSphere":
+            # ESyS's thermal fields of a particle made as another type: T = Cp = 0,
+            # equilibrium radius = radius
+            states = [q.thermal_state() if isinstance(q, RotThermalSphere) else
+                      {"rad_ini": r} for q, r in zip(ps, rad)]
+            thermal = {f: np.array([st.get(f, (0.0, 0.0, 0.0) if f == "expansion" else 0.0)
+                                    for st in states], np.float64)
+                       for f in self._THERMAL_FIELDS}
         sim.add_particles(pos=np.array(pos, np.float64), rad=np.array(rad, np.float64),
                           mass=np.array(mass, np.float64), ids=np.array(ids, np.int64),
                           tags=np.array(tags, np.int64), vel=np.array(vel, np.float64),
                           angvel=np.array(angvel, np.float64) if rot else None,
                           quat=np.array(quat, np.float64) if rot else None,
-                          pos0=np.array(pos0, np.float64))
+                          pos0=np.array(pos0, np.float64), thermal=thermal)
         sim.refresh()
 
     @property
@@ -990,14 +1086,17 @@ class LsmMpi:
         if idList is not None and len(idList):
             sel = sel[np.isin(p["id"][sel], np.asarray(list(idList), np.int64))]
         sel = sel[np.argsort(p["id"][sel], kind="stable")]
-        cls = RotSphere if sim.rotational else NRotSphere
+        cls = (RotThermalSphere if sim.particle_type == "RotThermalSphere" else
+               RotSphere if sim.rotational else NRotSphere)
         return [_particle_copy(cls, p, int(k)) for k in sel]
 
     def visitParticlesWithId(self, idList, particleVisitor):
         """ESyS visitParticlesWithId(idList, particleVisitor): particleVisitor.visitNRotSphere(p)
         (visitRotSphere(p) in a RotSphere model) for a copy of each particle with an id in
         idList (all of them when it is empty), in id order."""
-        method = "visitRotSphere" if self._engine().rotational else "visitNRotSphere"
+        sim = self._engine()
+        method = ("visitRotThermalSphere" if sim.particle_type == "RotThermalSphere" else
+                  "visitRotSphere" if sim.rotational else "visitNRotSphere")
         for q in self.getParticleList(list(idList)):
             getattr(particleVisitor, method)(q)
 
@@ -1498,7 +1597,7 @@ globals().update(prms_classes())    # every registered law, by its ESyS name
 UNSUPPORTED_NAMES = tuple(_unsupported)
 
 __all__ = [
-    "LsmMpi", "NRotSphere", "RotSphere", "Runnable", "CheckPointPrms",
+    "LsmMpi", "NRotSphere", "RotSphere", "RotThermalSphere", "Runnable", "CheckPointPrms",
     "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms",
     "InteractionScalarFieldSaverPrms", "WallVectorFieldSaverPrms", "RestartCheckPointPrms",
     "InteractionPrms", "DampingPrms", "FieldSaverPrms", "ParticleFieldSaverPrms",

@@ -18,8 +18,8 @@ from __future__ import annotations
 #: interaction-group parameter classes and field savers of the next issue
 NEXT = "not yet implemented (next issue: interaction groups / field savers)"
 
-_PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere and "
-                  "RotSphere)")
+_PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere, "
+                  "RotSphere and RotThermalSphere)")
 
 UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
@@ -29,8 +29,7 @@ UNSUPPORTED: dict[str, str] = {
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
-        "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
-        "VWFrictionPrms",
+        "RotThermalBondPrms", "VWFrictionPrms",
         # interaction-group handles and their id-pair containers
         "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
         "ParticleIdPairVector",
@@ -42,7 +41,6 @@ UNSUPPORTED: dict[str, str] = {
         "TriangleVectorFieldSaverPrms", "MaxTriggerPrms",
     )},
     "esys.lsm.RotSphereVi": _PARTICLE_TYPE,
-    "esys.lsm.RotThermalSphere": _PARTICLE_TYPE,
     "esys.lsm.InstallInfo": ("describes an ESyS installation (install directories, povray and "
                              "vtk); dembatch is not one"),
     "esys.lsm.Logging": "ESyS's wrapper of Python's logging module: use logging itself",

@@ -144,7 +144,7 @@ class ParallelSimulation(Simulation):
         self._added_longest_bond = 0.0
 
     def add_particles(self, pos, rad, mass=None, ids=None, tags=None, vel=None, angvel=None,
-                      inertia=None, quat=None, pos0=None) -> None:
+                      inertia=None, quat=None, pos0=None, thermal=None) -> None:
         """Add particles to a split simulation (ESyS createParticle(s) during a run). Collective:
         every rank is given the same particles (every rank runs the same script) and checks
         them the same way; each keeps those its box holds as owned particles. The ghosts are
@@ -194,15 +194,21 @@ class ParallelSimulation(Simulation):
         mine = self.decomposition.owner(pos) == self.rank
         tag = np.zeros(m, np.int64) if tags is None else np.broadcast_to(
             np.asarray(tags, np.int64), (m,))
+        if inertia is None and self.particle_type == "RotThermalSphere":
+            inertia = 0.5 * mass * rad * rad
         inert = None if inertia is None else np.broadcast_to(
             np.asarray(inertia, np.float64), (m,))[mine]
+        if thermal:
+            thermal = {f: np.broadcast_to(np.asarray(v, np.float64), (m, 3) if
+                                          f == "expansion" else (m,))[mine]
+                       for f, v in thermal.items()}
         vel, angvel, quat, pos0 = (rows(vel, 3, None), rows(angvel, 3, None),
                                    rows(quat, 4, None), rows(pos0, 3, None))
         p.append(ids[mine], pos[mine], rad[mine], mass[mine], tag=tag[mine],
                  vel=None if vel is None else vel[mine],
                  angvel=None if angvel is None else angvel[mine],
                  quat=None if quat is None else quat[mine], inertia=inert,
-                 pos0=None if pos0 is None else pos0[mine])
+                 pos0=None if pos0 is None else pos0[mine], thermal=thermal)
         if p.n > 1 and np.any(p.id[1:] < p.id[:-1]):
             p.keep(np.argsort(p.id, kind="stable"))
         self._n_owned = p.n
@@ -445,6 +451,43 @@ class ParallelSimulation(Simulation):
             MPI.Request.Waitall(reqs)
             for r, slots in self._recv.items():
                 unpack_ghosts(slots, recv_bufs[r], p.pos, p.vel, p.angvel, p.quat, rot)
+        if self.particle_type == "RotThermalSphere":
+            self._exchange_fields(("angvel_t",))     # the thermal friction law reads it
+
+    def _exchange_fields(self, fields) -> None:
+        """Send the given per-particle fields (float64, (n,) or (n, 3)) of the owned particles
+        that other ranks hold as ghosts."""
+        if not self._send and not self._recv:
+            return
+        p = self.particles
+        cols = [getattr(p, f) for f in fields]
+        width = sum(1 if a.ndim == 1 else a.shape[1] for a in cols)
+        with self.comm_timer:
+            from mpi4py import MPI
+            reqs, recv_bufs = [], {}
+            for r, slots in self._recv.items():
+                buf = recv_bufs[r] = np.empty((slots.shape[0], width))
+                reqs.append(self.comm.Irecv(buf, source=r, tag=8))
+            for r, slots in self._send.items():
+                buf = np.ascontiguousarray(np.column_stack([a[slots] for a in cols]))
+                reqs.append(self.comm.Isend(buf, dest=r, tag=8))
+                recv_bufs[("s", r)] = buf      # kept alive until Waitall
+            MPI.Request.Waitall(reqs)
+            for r, slots in self._recv.items():
+                buf, c = recv_bufs[r], 0
+                for a in cols:
+                    w = 1 if a.ndim == 1 else a.shape[1]
+                    if a.ndim == 1:
+                        a[slots] = buf[:, c]
+                    else:
+                        a[slots] = buf[:, c:c + w]
+                    c += w
+
+    def _heat_step(self) -> None:
+        """The heat step on the owned particles (ghost positions are fresh from the halo
+        exchange after the integration), then the ghosts' new temperatures and radii."""
+        super()._heat_step()
+        self._exchange_fields(("temperature", "rad"))
 
     def _walls_done(self) -> None:
         walls = [g.wall for g in self.wall_groups]

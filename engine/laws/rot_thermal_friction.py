@@ -1,0 +1,211 @@
+"""RotThermalFriction: frictional contact between thermal spheres, with torques, frictional
+heating and heat conduction (ESyS RotThermalFrictionPrms(name, normalK, dynamicMu, staticMu,
+shearK, diffusivity); its CRotThermFrictionInteraction). Needs particleType="RotThermalSphere".
+
+Constants, fixed when ESyS makes the interaction (at a neighbour rebuild, for each pair of the
+Verlet list not already in contact), with rmin = min(r1, r2):
+    kn = normalK s, ks = shearK s, s = 2 rmin^2 / (r1 + r2) (3D), 2 rmin / (r1 + r2) (2D)
+    h  = diffusivity 2 rmin^2 (r1 + r2) (3D), diffusivity 2 rmin (r1 + r2) (2D)
+While d < r1 + r2, with D = x2 - x1, contact point c = x2 - r2/(r1 + r2) D, w_t the particles'
+angvel_t (engine/thermal.py) and dt_law the law's time step:
+    F_n = kn (d - r1 - r2) D/d                                  (on particle 1)
+    ds  = (w2_t x (c - x2) - w1_t x (c - x1) + dv - (dv.D/d^2) D) dt_law,  dv = v2 - v1
+          (only the translational part is projected on the contact plane)
+    F_s rotates with the pair: F_s += dt_law ((w_s.D) D/d^2 + D x dv/d^2) x F_s,
+          w_s = (w1_t + w2_t)/2
+    sticking: if |F_s + ks ds| > staticMu |F_n|: F_s = dynamicMu |F_n| (F_s + ks ds)/|..|,
+              slipping; else F_s += ks ds
+    slipping: if |F_s + ks ds| > |F_s|: F_s = dynamicMu |F_n| (F_s + ks ds)/|..|;
+              else F_s += ks ds and the contact sticks again
+    particle 1: force F_n + F_s, torque (c - x1) x F_s; particle 2: the opposite force,
+    torque (c - x2) x (-F_s). Out of contact F_s = 0 and the contact is not slipping.
+dt_law: ESyS gives this law the time step only through LsmMpi.setTimeStepSize calls made after
+the group was created, and 0 otherwise (its createInteractionGroup does not pass it) — then
+ds = 0 and there is no shear force at all. Measured on ESyS 2.3.5:
+tests/data/esys/n_thermal_friction (set after) and n_thermal_friction_dt0 (set before only).
+Heat (only in dembatch's optional heat step, engine/thermal.py: ESyS 2.3.5's binary never
+runs it): for every pair of the group 1.5 h (T2 - T1)/d^2 into particle 1's heat_trans (the
+opposite into particle 2's); while slipping Q = F_s . ds into heat_frict, r1^3 : r2^3 (2D:
+r1^2 : r2^2).
+History per pair: F_s, the slipping flag, ds, kn, ks, h and the flag that they are set.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from engine.laws.base import Context, check_name, check_nonneg, check_positive
+from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.registry import law
+from engine.thermal import ThermalPairGroup, pair_heat_transfer, pair_scale
+
+FS, SLIP, DS, KN, KS, H, MADE = 0, 3, 4, 7, 8, 9, 10
+HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping", "ds_x", "ds_y",
+           "ds_z", "kn", "ks", "diffusivity", "made")
+
+
+@njit(cache=True, error_model="numpy")
+def rot_thermal_friction_forces(pos, vel, angvel_t, rad, pi, pj, normal_k, shear_k,
+                                diffusivity, mu_dyn, mu_static, two_d, periodic_x, lx, dt,
+                                hist, force, torque):
+    for q in range(pi.shape[0]):
+        i = pi[q]
+        j = pj[q]
+        if hist[q, MADE] == 0.0:
+            s, sh = pair_scale(rad[i], rad[j], two_d)
+            hist[q, KN] = s * normal_k
+            hist[q, KS] = s * shear_k
+            hist[q, H] = sh * diffusivity
+            hist[q, MADE] = 1.0
+        # D = x2 - x1 (particle 1 = i)
+        dx, dy, dz, d2 = separation(pos, j, i, periodic_x, lx)
+        eq = rad[i] + rad[j]
+        if not d2 < eq * eq:
+            hist[q, 0] = 0.0
+            hist[q, 1] = 0.0
+            hist[q, 2] = 0.0
+            hist[q, SLIP] = 0.0
+            continue
+        kn = hist[q, KN]
+        ks = hist[q, KS]
+        d = np.sqrt(d2)
+        c = kn * (d - eq) / d
+        fnx = dx * c
+        fny = dy * c
+        fnz = dz * c
+        # contact point relative to each centre (x2 as the image of x1 + D when periodic)
+        if periodic_x:
+            x2x = pos[i, 0] + dx
+        else:
+            x2x = pos[j, 0]
+        a = rad[j] / eq
+        cx = x2x - a * dx
+        cy = pos[j, 1] - a * dy
+        cz = pos[j, 2] - a * dz
+        l1x, l1y, l1z = cx - (x2x - dx if periodic_x else pos[i, 0]), cy - pos[i, 1], \
+            cz - pos[i, 2]
+        l2x, l2y, l2z = cx - x2x, cy - pos[j, 1], cz - pos[j, 2]
+        w1x, w1y, w1z = angvel_t[i, 0], angvel_t[i, 1], angvel_t[i, 2]
+        w2x, w2y, w2z = angvel_t[j, 0], angvel_t[j, 1], angvel_t[j, 2]
+        r1x = w1y * l1z - w1z * l1y
+        r1y = w1z * l1x - w1x * l1z
+        r1z = w1x * l1y - w1y * l1x
+        r2x = w2y * l2z - w2z * l2y
+        r2y = w2z * l2x - w2x * l2z
+        r2z = w2x * l2y - w2y * l2x
+        dvx = vel[j, 0] - vel[i, 0]
+        dvy = vel[j, 1] - vel[i, 1]
+        dvz = vel[j, 2] - vel[i, 2]
+        pr = (dvx * dx + dvy * dy + dvz * dz) / d2
+        sx = (r2x - r1x + (dvx - pr * dx)) * dt
+        sy = (r2y - r1y + (dvy - pr * dy)) * dt
+        sz = (r2z - r1z + (dvz - pr * dz)) * dt
+        hist[q, DS] = sx
+        hist[q, DS + 1] = sy
+        hist[q, DS + 2] = sz
+        # rotation of the stored shear force with the pair
+        d0sq = d * d
+        wsx = 0.5 * (w1x + w2x)
+        wsy = 0.5 * (w1y + w2y)
+        wsz = 0.5 * (w1z + w2z)
+        sp = wsx * dx + wsy * dy + wsz * dz
+        ox = sp * dx / d0sq + (dy * dvz - dz * dvy) / d0sq
+        oy = sp * dy / d0sq + (dz * dvx - dx * dvz) / d0sq
+        oz = sp * dz / d0sq + (dx * dvy - dy * dvx) / d0sq
+        fx = hist[q, 0]
+        fy = hist[q, 1]
+        fz = hist[q, 2]
+        fx, fy, fz = (fx + dt * (oy * fz - oz * fy), fy + dt * (oz * fx - ox * fz),
+                      fz + dt * (ox * fy - oy * fx))
+        tx = fx + ks * sx
+        ty = fy + ks * sy
+        tz = fz + ks * sz
+        t_norm = np.sqrt(tx * tx + ty * ty + tz * tz)
+        fn_norm = np.sqrt(fnx * fnx + fny * fny + fnz * fnz)
+        if hist[q, SLIP] == 0.0:
+            limit = fn_norm * mu_static
+        else:
+            limit = np.sqrt(fx * fx + fy * fy + fz * fz)
+        if t_norm > limit:
+            m = mu_dyn * fn_norm
+            fx = m * tx / t_norm
+            fy = m * ty / t_norm
+            fz = m * tz / t_norm
+            hist[q, SLIP] = 1.0
+        else:
+            fx = tx
+            fy = ty
+            fz = tz
+            hist[q, SLIP] = 0.0
+        hist[q, 0] = fx
+        hist[q, 1] = fy
+        hist[q, 2] = fz
+        add_pair_force(force, i, j, fnx, fny, fnz)
+        add_pair_force(force, i, j, fx, fy, fz)
+        torque[i, 0] += l1y * fz - l1z * fy
+        torque[i, 1] += l1z * fx - l1x * fz
+        torque[i, 2] += l1x * fy - l1y * fx
+        torque[j, 0] += l2y * (-fz) - l2z * (-fy)
+        torque[j, 1] += l2z * (-fx) - l2x * (-fz)
+        torque[j, 2] += l2x * (-fy) - l2y * (-fx)
+
+
+@njit(cache=True, error_model="numpy")
+def friction_heat(rad, pi, pj, hist, two_d, heat_frict):
+    """While slipping: Q = F_s . ds, shared r1^3 : r2^3 (2D r1^2 : r2^2)."""
+    for q in range(pi.shape[0]):
+        if hist[q, SLIP] == 0.0:
+            continue
+        i = pi[q]
+        j = pj[q]
+        qf = (hist[q, 0] * hist[q, DS] + hist[q, 1] * hist[q, DS + 1]
+              + hist[q, 2] * hist[q, DS + 2])
+        r1 = rad[i]
+        r2 = rad[j]
+        if two_d:
+            ratio = r1 * r1 / (r1 * r1 + r2 * r2)
+        else:
+            ratio = r1 * r1 * r1 / (r1 * r1 * r1 + r2 * r2 * r2)
+        heat_frict[i] += qf * ratio
+        heat_frict[j] += qf * (1.0 - ratio)
+
+
+class RotThermalFrictionGroup(ThermalPairGroup):
+    remake = "separated"
+
+
+@law("pair", group=RotThermalFrictionGroup, history=HISTORY, rotational_only=True,
+     count="touching")
+@dataclass(frozen=True)
+class RotThermalFrictionPrms:
+    """ESyS RotThermalFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, diffusivity)."""
+
+    name: str
+    normalK: float
+    dynamicMu: float
+    staticMu: float
+    shearK: float
+    diffusivity: float
+
+    def __post_init__(self):
+        who = "RotThermalFrictionPrms"
+        check_name(who, self.name)
+        object.__setattr__(self, "normalK", check_positive(who, "normalK", self.normalK))
+        for f in ("dynamicMu", "staticMu", "shearK", "diffusivity"):
+            object.__setattr__(self, f, check_nonneg(who, f, getattr(self, f)))
+
+    def apply(self, p, pi, pj, hist, ctx: Context, law_dt: float = 0.0) -> None:
+        rot_thermal_friction_forces(p.pos, p.vel, p.angvel_t, p.rad, pi, pj, self.normalK,
+                                    self.shearK, self.diffusivity, self.dynamicMu,
+                                    self.staticMu, ctx.two_d, ctx.periodic_x, ctx.lx, law_dt,
+                                    hist, p.force, p.torque)
+
+    def heat(self, sim, group) -> None:
+        c = sim.ctx
+        p = sim.particles
+        friction_heat(p.rad, group.pi, group.pj, group.history, c.two_d, p.heat_frict)
+        pair_heat_transfer(p.pos, p.temperature, group.pi, group.pj,
+                           np.ascontiguousarray(group.history[:, H]), c.periodic_x, c.lx,
+                           p.heat_trans)
