@@ -29,7 +29,7 @@ UNSUPPORTED: dict[str, str] = {
         "MeshTagBuildPrms", "NRotBondedLinMeshPrms", "NRotBondedTriMeshPrms",
         "NRotElasticLinMeshPrms", "NRotElasticMesh2DPrms", "NRotElasticSphereBodyPrms",
         "NRotShortBondPrms", "NRotSoftBondedWallPrms", "RotBondPrms",
-        "RotThermalBondPrms", "VWFrictionPrms",
+        "VWFrictionPrms",
         # interaction-group handles and their id-pair containers
         "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
         "ParticleIdPairVector",
