@@ -42,7 +42,7 @@ extension) runs the source's step:
         shear increment), particle 1 gets Q r1^3 / (r1^3 + r2^3), particle 2 the rest
         (r^2 instead of r^3 in 2D)
     every RotThermalBond bond: as the pair transfer, with the bond's diffusivity
-    T = T + heat_frict / (m Cp) + dt heat_trans
+    T = T + heat_frict / (m Cp) + dt heat_trans      (Cp must be > 0: one-line error otherwise)
     r = r_ini (1 + a1 (T - T_ini))          (linear expansion; a0 and a2 are not used)
 with the positions after the integration and the temperatures before the update. Units:
 whatever the inputs use (h in length^2 per time times ..., as ESyS).
@@ -155,6 +155,13 @@ def heat_step(sim) -> None:
     """The source's heat step (module docstring) on the particles this process owns; every
     thermal group contributes through its ``heat(sim)``."""
     p, n = sim.particles, sim.n_owned
+    bad = ~(p.heat_capacity[:n] > 0)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise ValueError(f"heat step: particle {int(p.id[k])} has heat capacity Cp = "
+                         f"{float(p.heat_capacity[k])!r}; the step divides by m Cp, so Cp must be "
+                         f"> 0 "
+                         f"(RotThermalSphere.setCp)")
     zero_heat(p.heat_frict, p.heat_trans)
     for g in sim.pair_groups + sim.bond_groups:
         fn = getattr(g, "heat", None)
