@@ -209,7 +209,7 @@ class RotThermalBondGroup(BondGroup):
                                p.heat_trans)
 
 
-@law("bond", group=RotThermalBondGroup, rotational_only=True, count="bonds")
+@law("bond", group=RotThermalBondGroup, count="bonds")
 @dataclass(frozen=True)
 class RotThermalBondPrms:
     """ESyS RotThermalBondPrms(name, normalK, shearK, torsionK, bendingK, normalBrkForce,

@@ -58,7 +58,7 @@ class RotThermalElasticGroup(ThermalPairGroup):
 
 
 @law("pair", group=RotThermalElasticGroup, history=("k", "diffusivity", "made"),
-     rotational_only=True, count="interactions")
+     count="interactions")
 @dataclass(frozen=True)
 class RotThermalElasticPrms:
     """ESyS RotThermalElasticPrms(name, normalK, diffusivity)."""

@@ -176,7 +176,7 @@ class RotThermalFrictionGroup(ThermalPairGroup):
     remake = "separated"
 
 
-@law("pair", group=RotThermalFrictionGroup, history=HISTORY, rotational_only=True,
+@law("pair", group=RotThermalFrictionGroup, history=HISTORY,
      count="touching")
 @dataclass(frozen=True)
 class RotThermalFrictionPrms:
