@@ -101,7 +101,11 @@ p = RotThermalSphere(id=0, posn=Vec3(0, 0, 0), radius=1.0, mass=2.0)
 p.setTemperature(25.0); p.setEquilibTemperature(20.0); p.setCp(3.0); p.setExpansionCoeff1(1e-4)
 p.setAngularVelocity(Vec3(0, 0, 1))
 sim.createParticle(p)
-sim.createParticle(RotSphere(id=1, posn=Vec3(5, 0, 0), radius=0.5, mass=1.0))
+sim.createParticle(NRotSphere(id=1, posn=Vec3(5, 0, 0), radius=0.5, mass=1.0))
+try:
+    sim.createParticle(RotSphere(id=2, posn=Vec3(-5, 0, 0), radius=0.5, mass=1.0))
+except RuntimeError as e:
+    print("refused", type(e).__name__)
 sim.runTimeStep()
 class V:
     def visitRotThermalSphere(self, q):
@@ -120,9 +124,9 @@ def test_esys_thermal_sphere(tmp_path):
     script = tmp_path / "s.py"
     script.write_text(ESYS_SCRIPT)
     lines = run_esys_script(script, tmp_path).split("\n")
-    assert lines[:2] == ["visit 0 25.0", "visit 1 0.0"]
-    assert lines[2] == "RotThermalSphere 0 25.0 20.0 3.0 1.0 0.0001 1.0 0.0"
-    assert lines[3] == "RotThermalSphere 1 0.0 0.0 0.0 0.5 0.0 0.0 0.0"
+    assert lines[:3] == ["refused ParticleTypeError", "visit 0 25.0", "visit 1 0.0"]
+    assert lines[3] == "RotThermalSphere 0 25.0 20.0 3.0 1.0 0.0001 1.0 0.0"
+    assert lines[4] == "RotThermalSphere 1 0.0 0.0 0.0 0.5 0.0 0.0 0.0"
     sim = Simulation(Domain((-5,) * 3, (5,) * 3), 2.0, 0.2, 1e-3, "RotThermalSphere")
     sim.add_particles([(0, 0, 0)], 0.5, mass=2.0)
     assert sim.particles.inertia[0] == 0.5 * 2.0 * 0.25        # 0.5 m r^2, as ESyS

@@ -396,6 +396,10 @@ class RotSphere(_Particle):
         self._quat = _quat_in(quat, "setOrientation: orientation")
 
 
+class ParticleTypeError(RuntimeError, ValueError):
+    """A particle of a type the model cannot convert (ESyS raises RuntimeError)."""
+
+
 class RotThermalSphere(RotSphere):
     """ESyS RotThermalSphere(id, posn, radius, mass) ("EXPERIMENTAL" there): a rotational
     sphere with a temperature, an equilibrium temperature and radius, a heat capacity (Cp)
@@ -1060,11 +1064,21 @@ class LsmMpi:
         """ESyS createParticle(particle): an NRotSphere, RotSphere or SimpleSphere (in an
         NRotSphere model a RotSphere loses its rotation; in a RotSphere model an NRotSphere
         starts without rotation, as ESyS converts them). During a run the particle takes part
-        from the next force pass on (module docstring)."""
+        from the next force pass on (module docstring). A RotThermalSphere model takes
+        RotThermalSphere, NRotSphere and SimpleSphere, and the other models no
+        RotThermalSphere: ESyS cannot convert them (RuntimeError "Could not extract C++ type";
+        measured for a RotSphere into a RotThermalSphere model, tests/data/esys_api/cases/
+        thermal_particle) — a ParticleTypeError here (a RuntimeError and a ValueError)."""
         if not isinstance(particle, (_Particle, _Sphere)) and not hasattr(particle, "getPosn"):
             raise ValueError(f"createParticle needs an NRotSphere, RotSphere or SimpleSphere, "
                              f"got {type(particle).__name__}")
         self._ensure_sim()
+        thermal_model = self._particle_type == "RotThermalSphere"
+        if isinstance(particle, RotSphere) and thermal_model != isinstance(particle,
+                                                                          RotThermalSphere):
+            raise ParticleTypeError(f"createParticle: a {self._particle_type} model cannot take a "
+                                    f"{type(particle).__name__} (ESyS: Could not extract C++ "
+                                    f"type from python object)")
         self._pending.append(particle)
 
     def createParticles(self, iterable):
