@@ -28,6 +28,9 @@ runs it): for every pair of the group 1.5 h (T2 - T1)/d^2 into particle 1's heat
 opposite into particle 2's); while slipping Q = F_s . ds into heat_frict, r1^3 : r2^3 (2D:
 r1^2 : r2^2).
 History per pair: F_s, the slipping flag, ds, kn, ks, h and the flag that they are set.
+Field "count": every interaction of the group, touching or not (ESyS's thermal friction keeps
+AInteraction's Count = 1; measured: its count SUM saver equals the group's Verlet pairs, byte for
+byte, over the n_thermal_friction run).
 """
 from __future__ import annotations
 
@@ -177,7 +180,7 @@ class RotThermalFrictionGroup(ThermalPairGroup):
 
 
 @law("pair", group=RotThermalFrictionGroup, history=HISTORY,
-     count="touching")
+     count="interactions")
 @dataclass(frozen=True)
 class RotThermalFrictionPrms:
     """ESyS RotThermalFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, diffusivity)."""
