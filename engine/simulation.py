@@ -280,7 +280,8 @@ class Simulation:
         if prms.name in set(self._group_names()):
             raise ValueError(f"an interaction group named {prms.name!r} already exists")
         if rec.rotational_only and not self.rotational:
-            raise ValueError(f"{rec.name} needs particleType='RotSphere', "
+            raise ValueError(f"{rec.name} needs particleType='RotSphere' (or "
+                             f"'RotThermalSphere'), "
                              f"this simulation has {self.particle_type!r}")
         groups = self.groups_of(rec.category)
         if rec.single:

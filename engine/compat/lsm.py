@@ -1176,7 +1176,8 @@ class LsmMpi:
     def setParticleAngularVelocity(self, id, angularVelocity):
         w = _vec(angularVelocity, "setParticleAngularVelocity angularVelocity")
         if not self._engine().rotational:
-            raise ValueError("setParticleAngularVelocity needs particleType='RotSphere'")
+            raise ValueError("setParticleAngularVelocity needs particleType='RotSphere' (or "
+                             "'RotThermalSphere')")
         self._sim_particles_set("angvel", self._slots_of_id(id, "setParticleAngularVelocity"), w)
 
     def setTaggedParticleVelocity(self, tag, Velocity):

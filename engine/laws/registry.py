@@ -20,7 +20,7 @@ group            how its interaction group is built: ``group(prms, sim) -> group
                  "damping" -> the parameter record itself (it has ``apply(particles, ctx)``)
 history          names of the per-pair history columns of a pair law (its width is their
                  number; () for none)
-rotational_only  needs particleType="RotSphere"
+rotational_only  needs rotating particles (particleType="RotSphere" or "RotThermalSphere")
 count            what the field saver's "count" counts in this group: "bonds", "interactions"
                  (the Verlet pairs of the group), "touching" (pairs in contact) or None (the
                  field does not exist for this group)
