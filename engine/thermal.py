@@ -34,7 +34,8 @@ thermal expansion), but only when the sub-lattice's particle type is "RotTherm",
 sub-lattice's type is never set: measured on Debian's binary, temperatures never change (no
 conduction, no frictional heating, no expansion; tests/data/esys/n_thermal_*). dembatch follows
 the binary by default (``Simulation.heat_step = False``); ``heat_step = True`` (a dembatch
-extension) runs the source's step:
+extension; from an ESyS script ``sim.simulation.heat_step = True``; kept in checkpoints) runs
+the source's step:
     heat_frict, heat_trans = 0
     every pair of a thermal pair law (also those not in contact), h = diffusivity_ij:
         heat_trans_1 += 1.5 h (T2 - T1) / |x1 - x2|^2,  heat_trans_2 -= the same
@@ -44,8 +45,9 @@ extension) runs the source's step:
     every RotThermalBond bond: as the pair transfer, with the bond's diffusivity
     T = T + heat_frict / (m Cp) + dt heat_trans      (Cp must be > 0: one-line error otherwise)
     r = r_ini (1 + a1 (T - T_ini))          (linear expansion; a0 and a2 are not used)
-with the positions after the integration and the temperatures before the update. Units:
-whatever the inputs use (h in length^2 per time times ..., as ESyS).
+with the positions after the integration and the temperatures before the update. Units as the
+inputs: heat_trans is a temperature rate, so h is a length^2 per time and a law's diffusivity
+per length and time; heat_frict an energy, so Cp an energy per mass and degree; a1 per degree.
 """
 from __future__ import annotations
 
@@ -54,10 +56,6 @@ from numba import njit
 
 from engine.laws.pairwise import separation
 from engine.pairs import PairGroup
-
-#: thermal scalar fields of Particles (float64, (n,)) and their values for a new particle
-THERMAL_SCALARS = ("temperature", "temperature_ini", "heat_capacity", "rad_ini", "heat_frict",
-                   "heat_trans")
 
 
 @njit(cache=True, error_model="numpy")
