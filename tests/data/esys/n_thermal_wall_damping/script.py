@@ -1,0 +1,34 @@
+# RotThermalSphere with RotThermalFrictionPrms on an elastic floor (NRotElasticWallPrms), with
+# LinDamping and RotDamping: five spinning spheres of unequal radius fall, collide and bounce under gravity.
+# Rows: step id x y z vx vy vz wx wy wz T.
+from esys.lsm import *
+from esys.lsm.util import Vec3, BoundingBox
+def f17(v): return '%.17g' % v
+sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])
+sim.initNeighbourSearch(particleType="RotThermalSphere", gridSpacing=3.0, verletDist=0.3)
+sim.setNumTimeSteps(4000)
+sim.setTimeStepSize(0.0005)
+sim.setSpatialDomain(BoundingBox(Vec3(-20,-20,-20), Vec3(20,20,20)))
+specs = [(0, (-1.6, 1.2, 0.1), 1.0, 1.0, (1.0, 0.0, 0.0), (0, 0, 2.0), 10.0),
+         (1, (1.5, 0.9, -0.2), 0.8, 0.7, (-1.0, 0.1, 0.05), (1.0, 0, 0), 20.0),
+         (2, (0.1, 3.0, 0.3), 0.6, 0.5, (0.0, -1.5, 0.0), (0, 3.0, 0), 30.0),
+         (3, (0.0, -1.0, 0.0), 1.2, 2.0, (0.0, 0.0, 0.0), (0, 0, 0), 40.0),
+         (4, (-0.5, 4.6, -0.4), 0.7, 0.6, (0.3, 0.0, 0.2), (0, 1.0, 1.0), 50.0)]
+for i, x, r, m, v, w, T in specs:
+    p = RotThermalSphere(id=i, posn=Vec3(*x), radius=r, mass=m)
+    p.setLinearVelocity(Vec3(*v)); p.setAngularVelocity(Vec3(*w)); p.setTemperature(T)
+    sim.createParticle(p)
+sim.createWall(name="floor", posn=Vec3(0,-2.4,0), normal=Vec3(0,1,0))
+sim.createInteractionGroup(NRotElasticWallPrms(name="floor_el", wallName="floor", normalK=10000.0))
+sim.createInteractionGroup(GravityPrms(name="g", acceleration=Vec3(0,-9.81,0)))
+sim.createInteractionGroup(RotThermalFrictionPrms(name="fr", normalK=20000.0, dynamicMu=0.3, staticMu=0.5, shearK=8000.0, diffusivity=0.5))
+sim.createInteractionGroup(LinDampingPrms(name="lin", viscosity=0.05, maxIterations=100))
+sim.createInteractionGroup(RotDampingPrms(name="rot", viscosity=0.05, maxIterations=100))
+sim.setTimeStepSize(0.0005)
+for n in range(1, 4001):
+    sim.runTimeStep()
+    if n % 10 == 0:
+        for p in sorted(sim.getParticleList(), key=lambda q: q.getId()):
+            x = p.getPosn(); v = p.getLinearVelocity(); w = p.getAngularVelocity()
+            print(n, p.getId(), ' '.join(f17(c) for c in (x[0], x[1], x[2], v[0], v[1], v[2], w[0], w[1], w[2], p.getTemperature())))
+sim.exit()
