@@ -202,3 +202,14 @@ def test_thermal_model_on_two_ranks(model, steps, tmp_path):
     for f in ("pos", "vel", "angvel", "temperature", "rad"):
         err = np.abs(one[f] - two[f]).max() / max(np.abs(one[f]).max(), 1e-300)
         assert err < 1e-9, f"{f}: {err:.2e}"
+
+
+def test_snapshot_of_a_thermal_bond_model_is_byte_identical_to_esys(tmp_path):
+    """createCheckPointer data file of RotThermalSpheres (29 fields, as RotSphere) and a
+    RotThermalBond group (named "RotThermBonded" there)."""
+    from helpers import run_esys_script
+    data = HERE / "data" / "esys_snapshots"
+    run_esys_script(data / "thermal_bond.py", tmp_path)
+    ref = (data / "thermal_bond_t=100_1.txt").read_text()
+    assert "RotThermBonded" in ref
+    assert (tmp_path / "snap_t=100_1.txt").read_text() == ref

@@ -100,7 +100,8 @@ def write_snapshot(sim, prefix: str, t: int, num_steps: int) -> None:
         lines.append(" ".join(f))
     lines.append(str(len(sim.bond_groups)))
     for g in sim.bond_groups:
-        lines.append("RotBonded" if getattr(g.prms, "rotational", False) else "Bonded")
+        lines.append(getattr(g.prms, "snapshot_name", None)
+                     or ("RotBonded" if getattr(g.prms, "rotational", False) else "Bonded"))
         lines.append(str(g.n))
         order = np.lexsort((g.id2, g.id1))
         tag = int(g.prms.tag)

@@ -228,6 +228,8 @@ class RotThermalBondPrms:
     tag: int
 
     state_width = 4
+    #: the group's name in an ESyS snapshot (createCheckPointer), as ESyS writes it
+    snapshot_name = "RotThermBonded"
 
     def __post_init__(self):
         who = "RotThermalBondPrms"
