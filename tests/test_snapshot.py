@@ -72,3 +72,12 @@ def test_particle_list_before_checkpointer_keeps_step_zero(tmp_path):
     sim.run()
     assert sorted(p.name for p in tmp_path.glob("c_t=*_1.txt")) == [
         "c_t=0_1.txt", "c_t=10_1.txt", "c_t=5_1.txt"]
+
+
+def test_brittle_beam_snapshot_byte_identical_to_esys(tmp_path):
+    """ESyS names a BrittleBeam group "RotBonded" in its snapshots."""
+    from helpers import run_esys_script
+    run_esys_script(DATA / "brittle_beam.py", tmp_path)
+    ref = (DATA / "brittle_beam_t=10_1.txt").read_text()
+    assert "RotBonded" in ref
+    assert (tmp_path / "snap_t=10_1.txt").read_text() == ref

@@ -194,6 +194,8 @@ class BrittleBeamPrms:
     beta2: float = 1.0
 
     state_width = 4
+    #: the group's name in an ESyS snapshot (createCheckPointer), as ESyS writes it (measured)
+    snapshot_name = "RotBonded"
 
     def __post_init__(self):
         who = "BrittleBeamPrms"
