@@ -279,6 +279,9 @@ class Simulation:
         rec = law_of(prms)
         if prms.name in set(self._group_names()):
             raise ValueError(f"an interaction group named {prms.name!r} already exists")
+        if rec.particle_type is not None and rec.particle_type != self.particle_type:
+            raise ValueError(f"{rec.name} needs particleType={rec.particle_type!r}, "
+                             f"this simulation has {self.particle_type!r}")
         if rec.rotational_only and not self.rotational:
             raise ValueError(f"{rec.name} needs particleType='RotSphere' (or "
                              f"'RotThermalSphere'), "

@@ -21,6 +21,7 @@ group            how its interaction group is built: ``group(prms, sim) -> group
 history          names of the per-pair history columns of a pair law (its width is their
                  number; () for none)
 rotational_only  needs rotating particles (particleType="RotSphere" or "RotThermalSphere")
+particle_type    needs exactly this particleType (e.g. "RotThermalSphere"; None: any)
 count            what the field saver's "count" counts in this group: "bonds", "interactions"
                  (the Verlet pairs of the group), "touching" (pairs in contact) or None (the
                  field does not exist for this group)
@@ -53,6 +54,7 @@ class Law:
     count: str | None = None
     single: bool = False
     order: int = 0
+    particle_type: str | None = None
 
     @property
     def name(self) -> str:
@@ -70,7 +72,7 @@ LAWS: dict[str, Law] = {}
 
 def law(category: str, *, group: Callable | None = None, history: tuple[str, ...] = (),
         rotational_only: bool = False, count: str | None = None, single: bool = False,
-        order: int = 0):
+        order: int = 0, particle_type: str | None = None):
     """Class decorator: register the parameter record it decorates (see the module docstring).
     Registering a second class of the same name replaces the first."""
     if category not in CATEGORIES:
@@ -83,7 +85,7 @@ def law(category: str, *, group: Callable | None = None, history: tuple[str, ...
 
     def register(cls: type) -> type:
         LAWS[cls.__name__] = Law(cls, category, group, tuple(history), rotational_only, count,
-                                 single, order)
+                                 single, order, particle_type)
         return cls
     return register
 

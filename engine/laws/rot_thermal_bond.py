@@ -209,7 +209,8 @@ class RotThermalBondGroup(BondGroup):
                                p.heat_trans)
 
 
-@law("bond", group=RotThermalBondGroup, count="bonds")
+@law("bond", group=RotThermalBondGroup, count="bonds",
+     particle_type="RotThermalSphere")
 @dataclass(frozen=True)
 class RotThermalBondPrms:
     """ESyS RotThermalBondPrms(name, normalK, shearK, torsionK, bendingK, normalBrkForce,

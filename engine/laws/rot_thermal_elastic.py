@@ -58,7 +58,7 @@ class RotThermalElasticGroup(ThermalPairGroup):
 
 
 @law("pair", group=RotThermalElasticGroup, history=("k", "diffusivity", "made"),
-     count="interactions")
+     count="interactions", particle_type="RotThermalSphere")
 @dataclass(frozen=True)
 class RotThermalElasticPrms:
     """ESyS RotThermalElasticPrms(name, normalK, diffusivity)."""

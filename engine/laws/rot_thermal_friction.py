@@ -180,7 +180,7 @@ class RotThermalFrictionGroup(ThermalPairGroup):
 
 
 @law("pair", group=RotThermalFrictionGroup, history=HISTORY,
-     count="interactions")
+     count="interactions", particle_type="RotThermalSphere")
 @dataclass(frozen=True)
 class RotThermalFrictionPrms:
     """ESyS RotThermalFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, diffusivity)."""

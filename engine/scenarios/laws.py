@@ -61,8 +61,10 @@ class LawSlot:
 
     def choices(self) -> list[str]:
         """ESyS names of the laws this role can take."""
+        ptype = "RotSphere" if self.rotational else "NRotSphere"
         return [n for n, rec in LAWS.items() if self._fits(rec)
-                and (self.rotational or not rec.rotational_only)]
+                and (self.rotational or not rec.rotational_only)
+                and rec.particle_type in (None, ptype)]
 
     def owns(self, name: str, schema: dict) -> bool:
         """Whether ``name`` is one of this role's law keys (``<role>.law``, or ``<role>.<P>``
