@@ -42,6 +42,7 @@ from engine.laws.base import check_name, check_nonneg, check_positive
 from engine.laws.brittle_beam import _signed_angle
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
+from engine.neighbours import min_image
 from engine.quaternion import matTvec, matvec, qmul, to_matrix
 from engine.thermal import check_thermal_particles, pair_heat_transfer
 
@@ -59,7 +60,9 @@ def rot_thermal_bond_forces(pos, pos0, quat, rad, s1, s2, const, state, periodic
         px, py, pz, _ = separation(pos, j, i, periodic_x, lx)
         rbx, rby, rbz = matvec(m1, px, py, pz)
         rb_norm = math.sqrt(rbx * rbx + rby * rby + rbz * rbz)
-        ox = pos0[j, 0] - pos0[i, 0]
+        # the initial bond vector, as the image the pair sees across a periodic boundary (ESyS:
+        # a ghost's initial position is shifted with its position)
+        ox = min_image(pos0[j, 0] - pos0[i, 0], periodic_x, lx)
         oy = pos0[j, 1] - pos0[i, 1]
         oz = pos0[j, 2] - pos0[i, 2]
         o_norm = math.sqrt(ox * ox + oy * oy + oz * oz)
