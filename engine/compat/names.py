@@ -18,20 +18,17 @@ from __future__ import annotations
 #: interaction-group parameter classes and field savers of the next issue
 NEXT = "not yet implemented (next issue: interaction groups / field savers)"
 
-_PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere and "
-                  "RotSphere)")
+_PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere, "
+                  "RotSphere and RotThermalSphere)")
 
 UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
     **{f"esys.lsm.{n}": NEXT for n in (
-        # interaction laws and their build parameters
-        "RotThermalBondPrms", "RotThermalElasticPrms", "RotThermalFrictionPrms",
         # field savers and their trigger
         "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
         "InteractionVectorFieldSaverPrms", "TaggedInteractionScalarFieldSaverPrms",
     )},
     "esys.lsm.RotSphereVi": _PARTICLE_TYPE,
-    "esys.lsm.RotThermalSphere": _PARTICLE_TYPE,
     "esys.lsm.InstallInfo": ("describes an ESyS installation (install directories, povray and "
                              "vtk); dembatch is not one"),
     "esys.lsm.Logging": "ESyS's wrapper of Python's logging module: use logging itself",

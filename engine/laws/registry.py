@@ -21,7 +21,8 @@ group            how its interaction group is built: ``group(prms, sim) -> group
                  "damping" -> the parameter record itself (it has ``apply(particles, ctx)``)
 history          names of the per-pair history columns of a pair law (its width is their
                  number; () for none)
-rotational_only  needs particleType="RotSphere"
+rotational_only  needs rotating particles (particleType="RotSphere" or "RotThermalSphere")
+particle_type    needs exactly this particleType (e.g. "RotThermalSphere"; None: any)
 count            what the field saver's "count" counts in this group: "bonds", "interactions"
                  (the Verlet pairs of the group), "touching" (pairs in contact) or None (the
                  field does not exist for this group)
@@ -54,6 +55,7 @@ class Law:
     count: str | None = None
     single: bool = False
     order: int = 0
+    particle_type: str | None = None
 
     @property
     def name(self) -> str:
@@ -71,7 +73,7 @@ LAWS: dict[str, Law] = {}
 
 def law(category: str, *, group: Callable | None = None, history: tuple[str, ...] = (),
         rotational_only: bool = False, count: str | None = None, single: bool = False,
-        order: int = 0):
+        order: int = 0, particle_type: str | None = None):
     """Class decorator: register the parameter record it decorates (see the module docstring).
     Registering a second class of the same name replaces the first."""
     if category not in CATEGORIES:
@@ -84,7 +86,7 @@ def law(category: str, *, group: Callable | None = None, history: tuple[str, ...
 
     def register(cls: type) -> type:
         LAWS[cls.__name__] = Law(cls, category, group, tuple(history), rotational_only, count,
-                                 single, order)
+                                 single, order, particle_type)
         return cls
     return register
 

@@ -88,13 +88,14 @@ def vw_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu0, alpha, two_d, periodi
 
 class VWFrictionGroup(PairGroup):
     """The pair group of VWFrictionPrms: a PairGroup with the time step its shear increments
-    use (``shear_dt``: 0 when created, as ESyS 2.3.5; set by Simulation.set_dt)."""
+    use (``shear_dt``: 0 when created, as ESyS 2.3.5; set by Simulation.set_dt through
+    ``on_dt_changed``)."""
 
     def __init__(self, prms, sim):
         super().__init__(prms, sim)
         self.shear_dt = 0.0
 
-    def set_dt(self, dt: float) -> None:
+    def on_dt_changed(self, dt: float) -> None:
         self.shear_dt = float(dt)
 
     def apply(self, sim) -> None:
