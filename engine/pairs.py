@@ -119,3 +119,14 @@ class PairGroup:
 
     def apply(self, sim) -> None:
         self.prms.apply(sim.particles, self.pi, self.pj, self.history, sim.ctx)
+
+
+class RebuiltPairGroup(PairGroup):
+    """A pair group whose history starts again from zero at each neighbour-list rebuild (ESyS's
+    ParallelInteractionStorage_NE, which recreates its interactions then); other re-selections
+    (exclusions changed) keep it."""
+
+    def on_rebuild(self, sim, old_keys) -> None:
+        super().on_rebuild(sim, old_keys)
+        if old_keys is not None:
+            self.history[:] = 0.0

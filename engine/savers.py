@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit
 
 from engine.laws import law_of
+from engine.laws.fields import InteractionView
 from engine.neighbours import min_image_rows
 from engine.pairs import prms_of
 
@@ -128,6 +129,95 @@ INTERACTION_SCALARS = {
 }
 
 
+INTERACTION_KINDS = {"interaction_scalar": "scalar", "interaction_checked": "checked",
+                     "interaction_vector": "vector"}
+
+
+def law_fields(group):
+    """The Fields the law of ``group`` declares (engine/laws/fields.py), or None."""
+    return law_of(prms_of(group)).fields
+
+
+def field_names(group, kind: str) -> list[str]:
+    """The names of the fields of ``kind`` ("scalar", "checked", "vector") of a group."""
+    fields = law_fields(group)
+    if fields is not None:
+        return list(fields.table(kind))
+    if kind != "scalar" or law_of(prms_of(group)).count is None:
+        return []
+    return ["count", "potential_energy"] if group.category == "bond" else ["count"]
+
+
+def check_field(group, kind: str, field: str) -> None:
+    """ValueError (one line) unless ``group`` has the field."""
+    if field not in field_names(group, kind):
+        names = field_names(group, kind)
+        what = {"scalar": "scalar", "checked": "checked scalar", "vector": "vector"}[kind]
+        raise ValueError(f"interaction group {group.name!r} ({type(prms_of(group)).__name__}) "
+                         f"has no {what} field {field!r}; its {what} fields: "
+                         f"{', '.join(names) or 'none'}")
+
+
+def _view(sim, group, tag=None) -> InteractionView:
+    """The interactions of ``group`` counted on this rank (all of them on one process),
+    optionally only those with a particle whose tag fits (ESyS hasTag)."""
+    s1, s2 = (group.s1, group.s2) if group.category == "bond" else (group.pi, group.pj)
+    rows = np.arange(s1.shape[0])[sim.counted_here(s1, s2)]
+    if tag is not None:
+        t, m = int(tag[0]), int(tag[1])
+        tags = sim.particles.tag
+        rows = rows[((tags[s1[rows]] & m) == (t & m)) | ((tags[s2[rows]] & m) == (t & m))]
+    return InteractionView(sim, group, rows)
+
+
+def interaction_values(sim, group, kind: str, field: str, tag=None):
+    """(view, values) of a declared field over the interactions counted here: values (n,),
+    (n, 3), or for "checked" the values where valid (and the view cut to those)."""
+    check_field(group, kind, field)
+    v = _view(sim, group, tag)
+    fn = law_fields(group).table(kind)[field]
+    if kind != "checked":
+        return v, np.asarray(fn(v), float)
+    valid, values = fn(v)
+    valid = np.asarray(valid, np.bool_)
+    return InteractionView(sim, group, v.rows[valid]), np.asarray(values, float)[valid]
+
+
+def _sequential_sum(values: np.ndarray):
+    """The sum in order, one addition after another (as ESyS sums a field)."""
+    if values.shape[0] == 0:
+        return np.zeros(values.shape[1:]) if values.ndim > 1 else 0.0
+    return np.cumsum(values, axis=0)[-1]
+
+
+def interaction_sum(sim, group, kind: str, field: str, tag=None):
+    """ESyS's SUM of an interaction field: float (scalar, checked) or (3,) (vector)."""
+    if law_fields(group) is None and kind == "scalar":
+        check_field(group, kind, field)
+        return INTERACTION_SCALARS[field](sim, group)
+    _, values = interaction_values(sim, group, kind, field, tag)
+    total = sim.reduce_sum(np.asarray(_sequential_sum(values), float))
+    return float(total) if kind != "vector" else np.asarray(total, float)
+
+
+def interaction_records(sim, group, kind: str, field: str, tag=None) -> dict:
+    """Every interaction's ids, positions, radii, position and value (the "interaction_raw"
+    spec), gathered over the ranks in rank order (each interaction once)."""
+    if law_fields(group) is None:
+        check_field(group, kind, "")  # raises: no per-interaction values without fields
+    v, values = interaction_values(sim, group, kind, field, tag)
+    p = sim.particles
+    pos_fn = law_fields(group).position
+    rec = {"id1": p.id[v.s1].astype(np.int64), "id2": p.id[v.s2].astype(np.int64),
+           "pos1": v.pos1(), "rad1": v.rad1(), "pos2": v.pos2(), "rad2": v.rad2(),
+           "ipos": np.asarray(pos_fn(v), float) if pos_fn is not None else v.pos1(),
+           "value": values}
+    if sim.n_ranks > 1:
+        parts = sim.comm.allgather(rec)
+        rec = {k: np.concatenate([q[k] for q in parts]) for k in rec}
+    return rec
+
+
 def wall_vector(sim, walls: list[str], field: str) -> np.ndarray:
     if field not in ("Position", "Force"):
         raise ValueError(f"wall field must be Position or Force, got {field!r}")
@@ -148,12 +238,15 @@ def make_quantity(spec: dict):
             raise ValueError(f"particle scalar field must be one of "
                              f"{', '.join(PARTICLE_SCALARS)}, got {field!r}")
         return PARTICLE_SCALARS[field]
-    if kind == "interaction_scalar":
-        if field not in INTERACTION_SCALARS:
-            raise ValueError(f"interaction scalar field must be one of "
-                             f"{', '.join(INTERACTION_SCALARS)}, got {field!r}")
-        fn, name = INTERACTION_SCALARS[field], spec["group"]
-        return lambda sim: fn(sim, sim.group(name))
+    if kind in INTERACTION_KINDS:
+        what, name, tag = INTERACTION_KINDS[kind], spec["group"], spec.get("tag")
+        return lambda sim: interaction_sum(sim, sim.group(name), what, field, tag)
+    if kind == "interaction_raw":
+        what, name, tag = spec.get("value", "scalar"), spec["group"], spec.get("tag")
+        if what not in ("scalar", "checked", "vector"):
+            raise ValueError(f"interaction_raw value must be scalar, checked or vector, "
+                             f"got {what!r}")
+        return lambda sim: interaction_records(sim, sim.group(name), what, field, tag)
     if kind == "wall_vector":
         walls = list(spec["walls"])
         return lambda sim: wall_vector(sim, walls, field)
@@ -171,9 +264,14 @@ def discharge(sim, level: float) -> np.ndarray:
     return np.array([local[0] + sim.n_removed, local[1] + sim.removed_mass])
 
 
-def quantity_width(sim, spec: dict) -> int:
+def quantity_width(sim, spec: dict) -> int | None:
+    """Values per saved step (None: a variable number of records, "interaction_raw")."""
     if spec["kind"] == "wall_vector":
         return 3 * len(spec["walls"])
+    if spec["kind"] == "interaction_vector":
+        return 3
+    if spec["kind"] == "interaction_raw":
+        return None
     return 2 if spec["kind"] == "discharge" else 1
 
 

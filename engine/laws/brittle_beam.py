@@ -21,6 +21,12 @@ tension): sigma = Fn/Fn_max + Mb/Mb_max, tau = Fs/Fs_max + Mt/Mt_max; the bond b
 sigma > 1 or tau > 1 - sigma. Broken bonds are removed; the pair may then meet through an unbonded
 group (createExclusion).
 Units: E and C are stresses; lengths as the positions.
+State per bond (last force computation): Fn (signed), |Fs|, |Mt|, |Mb|, the force F on particle 1
+and the point c = x2 + r2/r0 (x1 - x2). Fields (ESyS CRotBondedInteraction): count,
+potential_energy (the sum of) e_pot_normal 0.5 Fn^2/kr, e_pot_shear 0.5 Fs^2/ks, e_pot_twist
+0.5 Mt^2/kt, e_pot_bend 0.5 Mb^2/kb; breaking_criterion Fn/Fn_max + Fs/Fs_max + Mt/Mt_max +
+Mb/Mb_max (ESyS's getCriterion, not the failure rule above); vectors force F,
+normal_force (F . u) u and tangential_force F - (F . u) u, u the current unit x1 - x2.
 """
 from __future__ import annotations
 
@@ -31,6 +37,7 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import check_name, check_positive
+from engine.laws.fields import Fields, count_one, norm, stored_position, xyz
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 from engine.quaternion import matTvec, matvec, qmul, to_matrix
@@ -39,7 +46,8 @@ HALF_SQRT_2 = 0.5 * math.sqrt(2.0)
 
 # columns of the per-bond constants and state arrays
 KR, KS, KB, KT, MAX_N, MAX_S, MAX_T, MAX_B = range(8)
-N_FORCE, SH_FORCE, T_MOMENT, B_MOMENT = range(4)
+N_FORCE, SH_FORCE, T_MOMENT, B_MOMENT, FX, CX = 0, 1, 2, 3, 4, 7
+STATE = ("n_force", "sh_force", "t_moment", "b_moment") + xyz("force") + xyz("cpos")
 
 
 @njit(cache=True, error_model="numpy")
@@ -146,6 +154,13 @@ def brittle_beam_forces(pos, quat, rad, s1, s2, const, d0, state, periodic_x, lx
         state[b, B_MOMENT] = math.sqrt(mbx * mbx + mby * mby + mbz * mbz)
         fr = math.sqrt(frx * frx + fry * fry + frz * frz)
         state[b, N_FORCE] = -fr if p_norm < r0 else fr
+        state[b, FX] = fx
+        state[b, FX + 1] = fy
+        state[b, FX + 2] = fz
+        a = rad[j] / r0
+        state[b, CX] = pos[j, 0] - a * px
+        state[b, CX + 1] = pos[j, 1] - a * py
+        state[b, CX + 2] = pos[j, 2] - a * pz
         add_pair_force(force, i, j, fx, fy, fz)
         torque[i, 0] += t1x
         torque[i, 1] += t1y
@@ -177,7 +192,44 @@ def brittle_beam_energy(const, state):
     return e
 
 
-@law("bond", rotational_only=True, count="bonds")
+def _part(col, k):
+    def energy(v):
+        kk = v.const(k)
+        x = v.col(col)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(kk != 0.0, 0.5 * (x * x) / kk, 0.0)
+    return energy
+
+
+_E_PARTS = {"e_pot_normal": _part("n_force", KR), "e_pot_shear": _part("sh_force", KS),
+            "e_pot_twist": _part("t_moment", KT), "e_pot_bend": _part("b_moment", KB)}
+
+
+def _energy(v):
+    parts = [f(v) for f in _E_PARTS.values()]
+    return ((parts[0] + parts[1]) + parts[2]) + parts[3]
+
+
+def _criterion(v):
+    return (((v.col("n_force") / v.const(MAX_N) + v.col("sh_force") / v.const(MAX_S))
+             + v.col("t_moment") / v.const(MAX_T)) + v.col("b_moment") / v.const(MAX_B))
+
+
+def _normal_force(v):
+    d = v.d()
+    u = d / norm(d)[:, None]
+    return (v.vec("force") * u).sum(axis=1)[:, None] * u
+
+
+FIELDS = Fields(
+    scalar={"count": count_one, "potential_energy": _energy, **_E_PARTS,
+            "breaking_criterion": _criterion},
+    vector={"force": lambda v: v.vec("force").copy(), "normal_force": _normal_force,
+            "tangential_force": lambda v: v.vec("force") - _normal_force(v)},
+    position=stored_position)
+
+
+@law("bond", rotational_only=True, count="bonds", fields=FIELDS)
 @dataclass(frozen=True)
 class BrittleBeamPrms:
     """ESyS BrittleBeamPrms(name, youngsModulus, poissonsRatio, cohesion, tanAngle, tag)."""
@@ -193,7 +245,8 @@ class BrittleBeamPrms:
     beta1: float = 1.0
     beta2: float = 1.0
 
-    state_width = 4
+    state_columns = STATE
+    state_width = len(STATE)
 
     def __post_init__(self):
         who = "BrittleBeamPrms"

@@ -31,7 +31,7 @@ from engine.laws.base import Context, check_name, check_nonneg, check_poisson, c
 from engine.laws.hertzian_visco_elastic import visco_normal_force
 from engine.laws.pairwise import add_pair_force, coulomb_limit, separation
 from engine.laws.registry import law
-from engine.pairs import PairGroup
+from engine.pairs import RebuiltPairGroup  # noqa: F401  (also imported from here)
 
 
 @njit(cache=True, error_model="numpy")
@@ -59,16 +59,6 @@ def hertzian_visco_elastic_friction_forces(pos, vel, rad, pi, pj, coef, a, mu, k
         fsx, fsy, fsz = coulomb_limit(hist, q, fsx, fsy, fsz, mu * fn)
         f = fn / d
         add_pair_force(force, i, j, f * dx + fsx, f * dy + fsy, f * dz + fsz)
-
-
-class RebuiltPairGroup(PairGroup):
-    """A pair group whose history starts again from zero at each neighbour-list rebuild (ESyS's
-    ParallelInteractionStorage_NE); other re-selections (exclusions changed) keep it."""
-
-    def on_rebuild(self, sim, old_keys) -> None:
-        super().on_rebuild(sim, old_keys)
-        if old_keys is not None:
-            self.history[:] = 0.0
 
 
 HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping")

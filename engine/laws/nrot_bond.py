@@ -6,6 +6,10 @@
     k_eff = normalK (r1 + r2)/4 in 3D, normalK/(r1 + r2) in 2D when scaling, else normalK
 The bond breaks, at the start of a step and with the last step's distance, when
 d - r0 > breakDistance * r0 (breakDistance is relative). Potential energy 0.5 |F|^2 / k_eff.
+State per bond (from the last force computation, as ESyS keeps it): d, |F|, F on particle 1 and
+the point c = x2 + r2/r0 (x1 - x2). Fields (ESyS CBondedInteraction): count, potential_energy,
+strain (r0 - d)/r0 (compression positive), breaking_criterion d - breakDistance r0 (ESyS's
+m_dist - m_break, as its source and binary have it), force (ESyS's m_force: F on particle 2).
 """
 from __future__ import annotations
 
@@ -16,11 +20,13 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import check_bool, check_name, check_positive
+from engine.laws.fields import Fields, count_one, stored_position, xyz
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 
 K_EFF, BREAK = 0, 1          # constants columns
-DIST, FORCE = 0, 1           # state columns
+DIST, FORCE, FX, CX = 0, 1, 2, 5   # state columns (FX..FX+2 the force, CX..CX+2 the point)
+STATE = ("dist", "force") + xyz("force") + xyz("cpos")
 
 
 @njit(cache=True, error_model="numpy")
@@ -33,10 +39,30 @@ def nrot_bond_forces(pos, rad, s1, s2, const, state, periodic_x, lx, force):
         f = const[b, K_EFF] * (d - (rad[i] + rad[j])) / d
         state[b, DIST] = d
         state[b, FORCE] = abs(f) * d
+        state[b, FX] = -(f * dx)
+        state[b, FX + 1] = -(f * dy)
+        state[b, FX + 2] = -(f * dz)
+        a = rad[j] / (rad[i] + rad[j])
+        state[b, CX] = pos[j, 0] + a * dx
+        state[b, CX + 1] = pos[j, 1] + a * dy
+        state[b, CX + 2] = pos[j, 2] + a * dz
         add_pair_force(force, i, j, -(f * dx), -(f * dy), -(f * dz))   # pulls i towards j
 
 
-@law("bond", count="bonds")
+def _energy(v):
+    f = v.vec("force")
+    return 0.5 * (f * f).sum(axis=1) / v.const(K_EFF)
+
+
+FIELDS = Fields(
+    scalar={"count": count_one, "potential_energy": _energy,
+            "strain": lambda v: (v.rsum() - v.col("dist")) / v.rsum(),
+            "breaking_criterion": lambda v: v.col("dist") - v.const(BREAK)},
+    vector={"force": lambda v: v.on_second(v.vec("force"))},
+    position=stored_position)
+
+
+@law("bond", count="bonds", fields=FIELDS)
 @dataclass(frozen=True)
 class NRotBondPrms:
     """ESyS NRotBondPrms(name, normalK, breakDistance, tag, scaling=True)."""
@@ -47,7 +73,8 @@ class NRotBondPrms:
     tag: int
     scaling: bool = True
 
-    state_width = 2
+    state_columns = STATE
+    state_width = len(STATE)
 
     def __post_init__(self):
         who = "NRotBondPrms"
@@ -72,7 +99,7 @@ class NRotBondPrms:
         return out
 
     def initial_state(self, pos1, pos2) -> np.ndarray:
-        st = np.zeros((pos1.shape[0], 2))
+        st = np.zeros((pos1.shape[0], len(STATE)))
         st[:, DIST] = np.sqrt(((pos1 - pos2) ** 2).sum(axis=1))
         return st
 

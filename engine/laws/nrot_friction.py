@@ -5,8 +5,14 @@ While d < r1 + r2 (n = (x1 - x2)/d, f = (r1 + r2)/2 in 3D and 1 in 2D when scali
     ds  = (v2 - v1) dt, minus its component along n
     F_s = F_s + shearK f ds;  if |F_s| > dynamicMu |F_n|: F_s = F_s dynamicMu |F_n| / |F_s|
     particle 1 gets F_n + F_s, particle 2 gets -(F_n + F_s)
-Out of contact the shear spring F_s is reset to zero. History: F_s (3 values per pair).
+Out of contact the shear spring F_s is reset to zero. History: F_s (3 values per pair), and for
+the field savers (as ESyS keeps them in the interaction): F_n on particle 1, the touching and
+slipping flags, the energy dissipated in the step |F_s . ds| (while slipping), and the contact
+point c = x2 + r2/(r1 + r2) (x1 - x2) (kept while apart). Out of contact all but c are zero.
 Units: normalK, shearK force / length; dynamicMu dimensionless. ``scaling`` defaults to False.
+Fields (ESyS CFrictionInteraction, fields.FRICTION_SCALARS and FRICTION_CHECKED; vectors: force
+(F_s + F_n on the particle of smaller id), normal_force (ESyS's m_normal_force: F_n on the
+other particle)); mu_eff_xy / mu_eff_xz (which print debugging lines in ESyS) are not provided.
 """
 from __future__ import annotations
 
@@ -16,8 +22,13 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_bool, check_name, check_nonneg, check_positive
+from engine.laws.fields import FRICTION_CHECKED, FRICTION_SCALARS, Fields, stored_position, xyz
+from engine.laws.nrot_elastic import store_contact
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
+
+#: per-pair history: the shear spring, then what the field savers read (module docstring)
+HISTORY = xyz("shear_force") + xyz("normal") + xyz("cpos") + ("touching", "slipping", "e_diss")
 
 
 @njit(cache=True, error_model="numpy")
@@ -36,9 +47,8 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            shear[q, 0] = 0.0
-            shear[q, 1] = 0.0
-            shear[q, 2] = 0.0
+            for c in (0, 1, 2, 3, 4, 5, 9, 10, 11):   # all but the contact point
+                shear[q, c] = 0.0
             continue
         d = np.sqrt(d2)
         s = friction_scale(rsum, scaling, two_d)
@@ -59,7 +69,8 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
         fsz = shear[q, 2] + ks * s * sz
         fs_mag = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
         limit = mu * abs(fn_mag)
-        if fs_mag > limit:
+        slipping = fs_mag > limit
+        if slipping:
             c = limit / fs_mag
             fsx *= c
             fsy *= c
@@ -67,10 +78,33 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
         shear[q, 0] = fsx
         shear[q, 1] = fsy
         shear[q, 2] = fsz
+        store_contact(shear, q, 3, fn_mag * nx, fn_mag * ny, fn_mag * nz, pos, j, rad[j] / rsum,
+                      dx, dy, dz)
+        shear[q, 9] = 1.0
+        shear[q, 10] = 1.0 if slipping else 0.0
+        shear[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
         add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
 
 
-@law("pair", history=("shear_force_x", "shear_force_y", "shear_force_z"), count="touching")
+def _stiffness(v):
+    """k_n of the pairs of view v (ESyS's m_k)."""
+    prms = v.prms
+    if prms.scaling and not v.ctx.two_d:
+        return prms.normalK * 0.5 * v.rsum()
+    return np.full(v.n, prms.normalK)
+
+
+def _shear_stiffness(v):
+    return _stiffness(v) * (v.prms.shearK / v.prms.normalK)
+
+
+FIELDS = Fields(scalar=FRICTION_SCALARS, checked=FRICTION_CHECKED,
+                vector={"force": lambda v: v.on_first(v.vec("shear_force") + v.vec("normal")),
+                        "normal_force": lambda v: v.on_second(v.vec("normal"))},
+                position=stored_position)
+
+
+@law("pair", history=HISTORY, count="touching", fields=FIELDS)
 @dataclass(frozen=True)
 class NRotFrictionPrms:
     """ESyS NRotFrictionPrms(name, normalK, dynamicMu, shearK, scaling=False)."""
@@ -80,6 +114,9 @@ class NRotFrictionPrms:
     dynamicMu: float
     shearK: float
     scaling: bool = False
+
+    k_n = staticmethod(_stiffness)
+    k_s = staticmethod(_shear_stiffness)
 
     def __post_init__(self):
         who = "NRotFrictionPrms"

@@ -27,6 +27,9 @@ count            what the field saver's "count" counts in this group: "bonds", "
 single           at most one group of this law in a simulation (ESyS silently ignores a second)
 order            order within the category before the group name (ESyS runs LinDamping before
                  RotDamping whatever their names)
+fields           the per-interaction fields ESyS's interaction field savers read from the law's
+                 interactions (engine/laws/fields.py: ``Fields(scalar=..., vector=...,
+                 checked=..., position=...)``), or None (then only "count", as ``count`` says)
 
 A group (see engine/pairs.py for the protocol) names its per-particle slot arrays in
 ``slot_fields``; checkpoints store them as particle ids and the MPI engine keeps them to the
@@ -53,6 +56,7 @@ class Law:
     count: str | None = None
     single: bool = False
     order: int = 0
+    fields: object = None
 
     @property
     def name(self) -> str:
@@ -70,7 +74,7 @@ LAWS: dict[str, Law] = {}
 
 def law(category: str, *, group: Callable | None = None, history: tuple[str, ...] = (),
         rotational_only: bool = False, count: str | None = None, single: bool = False,
-        order: int = 0):
+        order: int = 0, fields=None):
     """Class decorator: register the parameter record it decorates (see the module docstring).
     Registering a second class of the same name replaces the first."""
     if category not in CATEGORIES:
@@ -83,7 +87,7 @@ def law(category: str, *, group: Callable | None = None, history: tuple[str, ...
 
     def register(cls: type) -> type:
         LAWS[cls.__name__] = Law(cls, category, group, tuple(history), rotational_only, count,
-                                 single, order)
+                                 single, order, fields)
         return cls
     return register
 

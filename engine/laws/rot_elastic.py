@@ -5,17 +5,33 @@ A central force, so no torque:
     normalK in 2D.
 ESyS 2.3.5's workers ignore the ``scaling`` flag of RotElasticPrms and always scale like this; the
 flag is accepted for compatibility and has no effect (as in ESyS).
+History and fields as NRotElasticPrms (ESyS CRotElasticInteraction: count, potential_energy,
+force).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from engine.laws.base import Context, check_bool, check_name, check_positive
-from engine.laws.nrot_elastic import SCALE_HALF, SCALE_NONE, elastic_pair_forces
+from engine.laws.nrot_elastic import (
+    ELASTIC_HISTORY,
+    SCALE_HALF,
+    SCALE_NONE,
+    elastic_fields,
+    elastic_pair_forces,
+)
 from engine.laws.registry import law
+from engine.pairs import RebuiltPairGroup
 
 
-@law("pair", rotational_only=True, count="interactions")
+def _k_eff(v):
+    return np.full(v.n, v.prms.normalK) if v.ctx.two_d else v.prms.normalK * v.rsum() * 0.5
+
+
+@law("pair", group=RebuiltPairGroup, history=ELASTIC_HISTORY, rotational_only=True,
+     count="interactions", fields=elastic_fields(_k_eff))
 @dataclass(frozen=True)
 class RotElasticPrms:
     """ESyS RotElasticPrms(name, normalK, scaling=True)."""
@@ -33,4 +49,4 @@ class RotElasticPrms:
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         mode = SCALE_NONE if ctx.two_d else SCALE_HALF
         elastic_pair_forces(p.pos, p.rad, pi, pj, self.normalK, mode, ctx.periodic_x, ctx.lx,
-                            p.force)
+                            p.force, hist)

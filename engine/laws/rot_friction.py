@@ -22,7 +22,15 @@ While d < r1 + r2, with D = x1 - x2 and contact point c = x2 + r2/(r1 + r2) D:
     slips, against 1e-2 with the source's rule).
     particle 1: force F_n + F_s, torque (c - x1) x F_s;  particle 2: the opposite force,
     torque (c - x2) x (-F_s)
-History per pair: F_s (3 values) and the slipping flag.
+History per pair: F_s (3 values) and the slipping flag; and for the field savers (as ESyS keeps
+them in the interaction) F_n on particle 1, the contact point c (kept while apart), the touching
+flag and the energy dissipated in the step |F_s . ds| (while slipping). Out of contact all but c
+are zero.
+Fields (ESyS CRotFrictionInteraction): fields.FRICTION_SCALARS plus slip_distance
+(|ds| dt of the current velocities at the stored contact point, while slipping: ESyS's
+getAbsSlip, dt twice as in its source); vectors force (F_n + F_s on the particle of smaller id),
+normal_force (ESyS's m_normal_force: F_n on the other particle), tangential_force and
+frictional_force (both F_s on the particle of smaller id). No checked fields (as ESyS).
 """
 from __future__ import annotations
 
@@ -39,6 +47,8 @@ from engine.laws.base import (
     check_poisson,
     check_positive,
 )
+from engine.laws.fields import FRICTION_SCALARS, Fields, norm, stored_position, xyz
+from engine.laws.nrot_elastic import store_contact
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 
@@ -56,7 +66,7 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, scale_m
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            for c in range(4):
+            for c in (0, 1, 2, 3, 4, 5, 6, 10, 11):   # all but the contact point
                 hist[q, c] = 0.0
             continue
         d = np.sqrt(d2)
@@ -107,6 +117,9 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, scale_m
         hist[q, 1] = fsy
         hist[q, 2] = fsz
         hist[q, 3] = 1.0 if slipping else 0.0
+        store_contact(hist, q, 4, fn_mag * nx, fn_mag * ny, fn_mag * nz, pos, j, a2, dx, dy, dz)
+        hist[q, 10] = 1.0
+        hist[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
         add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
         torque[i, 0] += l1y * fsz - l1z * fsy
         torque[i, 1] += l1z * fsx - l1x * fsz
@@ -128,11 +141,47 @@ def _scaling(scaling: bool, mean_r: bool, ctx: Context) -> tuple[int, float]:
     return (1, 0.25) if mean_r else (2, 1.0)
 
 
-#: per-pair history of both frictional laws: the shear spring force and the slipping flag
-ROT_FRICTION_HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping")
+#: per-pair history of both frictional laws: the shear spring force and the slipping flag, then
+#: what the field savers read (module docstring)
+ROT_FRICTION_HISTORY = (xyz("shear_force") + ("slipping",) + xyz("normal") + xyz("cpos")
+                        + ("touching", "e_diss"))
 
 
-@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching")
+def _slip_distance(v):
+    p, c = v.p, v.vec("cpos")
+    d = v.d()
+    vp1 = p.vel[v.s1] + np.cross(p.angvel[v.s1], c - p.pos[v.s1])
+    vp2 = p.vel[v.s2] + np.cross(p.angvel[v.s2], c - p.pos[v.s2])
+    ds = (vp2 - vp1) * v.ctx.dt
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ds = ds - ((ds * d).sum(axis=1) / (d * d).sum(axis=1))[:, None] * d
+    on = (v.col("touching") > 0) & (v.col("slipping") > 0)
+    return np.where(on, norm(ds) * v.ctx.dt, 0.0)
+
+
+ROT_FRICTION_FIELDS = Fields(
+    scalar={**FRICTION_SCALARS, "slip_distance": _slip_distance},
+    vector={"force": lambda v: v.on_first(v.vec("shear_force") + v.vec("normal")),
+            "normal_force": lambda v: v.on_second(v.vec("normal")),
+            "tangential_force": lambda v: v.on_first(v.vec("shear_force")),
+            "frictional_force": lambda v: v.on_first(v.vec("shear_force"))},
+    position=stored_position)
+
+
+def _stiffnesses(prms, v, kn_coef, ks_coef, mode):
+    """(k_n, k_s) of the pairs of view v, as rot_friction_forces computes them."""
+    if mode == 1:
+        sc = v.rsum()
+    elif mode == 2:
+        r = np.minimum(v.rad1(), v.rad2())
+        sc = r * r / v.rsum()
+    else:
+        sc = np.ones(v.n)
+    return kn_coef * sc, ks_coef * sc
+
+
+@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching",
+     fields=ROT_FRICTION_FIELDS)
 @dataclass(frozen=True)
 class FrictionPrms:
     """ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu)."""
@@ -160,15 +209,25 @@ class FrictionPrms:
     def shear_modulus(self) -> float:
         return self.youngsModulus / (2.0 * (1.0 + self.poissonsRatio))
 
-    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+    def _coefs(self, ctx):
         mode, f = _scaling(True, self.meanR_scaling, ctx)
-        kn, ks = PI * self.youngsModulus * f, PI * self.shear_modulus * f
+        return PI * self.youngsModulus * f, PI * self.shear_modulus * f, mode
+
+    def k_n(self, v):
+        return _stiffnesses(self, v, *self._coefs(v.ctx))[0]
+
+    def k_s(self, v):
+        return _stiffnesses(self, v, *self._coefs(v.ctx))[1]
+
+    def apply(self, p, pi, pj, hist, ctx: Context) -> None:
+        kn, ks, mode = self._coefs(ctx)
         rot_friction_forces(p.pos, p.vel, p.angvel, p.rad, pi, pj, kn, ks, mode,
                             self.dynamicMu, self.staticMu, ctx.periodic_x, ctx.lx, ctx.dt, hist,
                             p.force, p.torque)
 
 
-@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching")
+@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching",
+     fields=ROT_FRICTION_FIELDS)
 @dataclass(frozen=True)
 class RotFrictionPrms:
     """ESyS RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True,
@@ -192,6 +251,16 @@ class RotFrictionPrms:
         object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
         object.__setattr__(self, "scaling", check_bool(who, "scaling", self.scaling))
         _check_flags(who, self)
+
+    def _coefs(self, ctx):
+        mode, f = _scaling(self.scaling, self.meanR_scaling, ctx)
+        return self.normalK * f, self.shearK * f, mode
+
+    def k_n(self, v):
+        return _stiffnesses(self, v, *self._coefs(v.ctx))[0]
+
+    def k_s(self, v):
+        return _stiffnesses(self, v, *self._coefs(v.ctx))[1]
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         mode, f = _scaling(self.scaling, self.meanR_scaling, ctx)

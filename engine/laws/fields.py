@@ -1,0 +1,211 @@
+"""Per-interaction fields of the laws: what ESyS-Particle 2.3.5's interaction field savers
+(InteractionScalarFieldSaverPrms & co., seed Appendix B.2) read from each interaction.
+
+A law declares its fields once, in its own file, and hands them to its registration::
+
+    FIELDS = Fields(
+        scalar={"count": count_one,
+                "potential_energy": lambda v: 0.5 * (v.vec("force") ** 2).sum(1) / v.prms.k(v)},
+        vector={"force": lambda v: v.on_first(v.vec("force"))},
+        checked={"f_normal": lambda v: (v.col("touching") > 0, norm(v.vec("normal")))},
+        position=lambda v: v.vec("cpos"))
+
+    @law("pair", history=(..., "force_x", "force_y", "force_z", "cpos_x", ...), fields=FIELDS)
+
+Each function takes an ``InteractionView`` ``v`` (the group's interactions counted on this rank,
+oriented as ESyS orients them) and returns, vectorised over them, an (n,) array (scalar), an
+(n, 3) array (vector) or (valid mask, (n,) values) (checked scalar: ESyS's pair<bool,double>,
+only the valid ones are summed or written). ``position`` gives the interaction's position
+(ESyS getPos(), for most laws the contact point of the last force computation; RAW, RAW_WITH_ID
+and RAW_WITH_POS_ID write it). Values that ESyS keeps from the force computation (forces, the
+slipping flag, the contact point) must be stored by the law's kernel: in its per-pair history
+columns (pair laws) or its per-bond state columns (bond laws), named by ``history`` /
+``state_columns``; ``v.col(name)`` and ``v.vec(prefix)`` read them.
+
+Orientation: ESyS's first particle p1 of a pair interaction is the one with the smaller id; of a
+bond, the first particle of its connection (the group's s1). Laws store vectors as acting on the
+group's first slot (pi of a pair group, s1 of a bond group); ``v.on_first(x)`` turns such a vector
+into the one on ESyS's p1, ``v.on_second(x)`` on p2.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.neighbours import min_image_rows
+
+KINDS = ("scalar", "vector", "checked")
+
+
+@dataclass(frozen=True)
+class Fields:
+    """The interaction fields of one law (see the module docstring)."""
+
+    scalar: dict[str, Callable] = field(default_factory=dict)
+    vector: dict[str, Callable] = field(default_factory=dict)
+    checked: dict[str, Callable] = field(default_factory=dict)
+    position: Callable | None = None
+
+    def table(self, kind: str) -> dict[str, Callable]:
+        return {"scalar": self.scalar, "vector": self.vector, "checked": self.checked}[kind]
+
+
+class InteractionView:
+    """The interactions of ``group`` at ``rows`` (indices into its pair / bond arrays), with
+    ESyS's orientation: ``s1``, ``s2`` are the slots of ESyS's first and second particle and
+    ``flip`` marks the rows where s1 is the group's second slot."""
+
+    def __init__(self, sim, group, rows: np.ndarray):
+        self.sim = sim
+        self.group = group
+        self.prms = group.prms
+        self.p = sim.particles
+        self.ctx = sim.ctx
+        self.rows = rows
+        if group.category == "bond":
+            a, b = group.s1[rows], group.s2[rows]
+            self.flip = np.zeros(rows.shape[0], np.bool_)
+            self._names = getattr(group.prms, "state_columns", ())
+            self._data = group.state[rows]
+        else:
+            a, b = group.pi[rows], group.pj[rows]
+            self.flip = self.p.id[a] > self.p.id[b]
+            from engine.laws.registry import law_of
+            self._names = law_of(group.prms).history
+            self._data = group.history[rows]
+        self.first = a
+        self.s1 = np.where(self.flip, b, a)
+        self.s2 = np.where(self.flip, a, b)
+
+    @property
+    def n(self) -> int:
+        return self.rows.shape[0]
+
+    def col(self, name: str) -> np.ndarray:
+        """The stored column ``name`` (a history / state column of the law)."""
+        return self._data[:, self._names.index(name)]
+
+    def vec(self, prefix: str) -> np.ndarray:
+        """The stored vector of columns prefix_x, prefix_y, prefix_z, as an (n, 3) array."""
+        k = self._names.index(prefix + "_x")
+        return self._data[:, k:k + 3]
+
+    def on_first(self, x: np.ndarray) -> np.ndarray:
+        """A vector stored as acting on the group's first slot, as acting on ESyS's p1."""
+        return np.where(self.flip[:, None], -x, x)
+
+    def on_second(self, x: np.ndarray) -> np.ndarray:
+        return -self.on_first(x)
+
+    def const(self, k: int) -> np.ndarray:
+        """Column k of a bond group's per-bond constants."""
+        return self.group.const[self.rows, k]
+
+    # current (save-time) geometry, as ESyS's field functions read it
+    def pos1(self) -> np.ndarray:
+        return self.p.pos[self.s1]
+
+    def pos2(self) -> np.ndarray:
+        return self.p.pos[self.s2]
+
+    def rad1(self) -> np.ndarray:
+        return self.p.rad[self.s1]
+
+    def rad2(self) -> np.ndarray:
+        return self.p.rad[self.s2]
+
+    def rsum(self) -> np.ndarray:
+        return self.p.rad[self.s1] + self.p.rad[self.s2]
+
+    def d(self) -> np.ndarray:
+        """x1 - x2 now (periodic minimum image)."""
+        return min_image_rows(self.p.pos[self.s1] - self.p.pos[self.s2], self.sim.domain)
+
+
+def norm(x: np.ndarray) -> np.ndarray:
+    """Row norms of an (n, 3) array."""
+    return np.sqrt((x * x).sum(axis=1))
+
+
+def count_one(v: InteractionView) -> np.ndarray:
+    """ESyS's Count of an interaction that always counts (elastic pairs, bonds)."""
+    return np.ones(v.n)
+
+
+def zeros(v: InteractionView) -> np.ndarray:
+    return np.zeros(v.n)
+
+
+def stored_position(v: InteractionView) -> np.ndarray:
+    """The contact point the kernel stored in columns cpos_x, cpos_y, cpos_z."""
+    return v.vec("cpos")
+
+
+#: history / state columns of a stored vector
+def xyz(prefix: str) -> tuple[str, str, str]:
+    return (prefix + "_x", prefix + "_y", prefix + "_z")
+
+
+# ------------------------------------------------------------ the frictional laws' fields
+# (ESyS CFrictionInteraction / CRotFrictionInteraction / the Hertz friction laws). They read the
+# history columns shear_force_*, normal_* (F_n on the group's first particle), touching,
+# slipping and e_diss, and the law's stiffnesses prms.k_n(view), prms.k_s(view) (ESyS m_k, m_ks).
+
+def _touching(v):
+    return v.col("touching") > 0
+
+
+def _friction_energy(v):
+    fn, fs = v.vec("normal"), v.vec("shear_force")
+    return 0.5 * (fn * fn).sum(axis=1) / v.prms.k_n(v) + 0.5 * (fs * fs).sum(axis=1) / v.prms.k_s(v)
+
+
+FRICTION_SCALARS = {
+    "count": lambda v: _touching(v).astype(float),
+    "sticking": lambda v: (_touching(v) & (v.col("slipping") == 0)).astype(float),
+    "slipping": lambda v: (v.col("slipping") > 0).astype(float),
+    # ESyS's m_force_deficit is set to zero and never to anything else
+    "force_deficit": zeros,
+    "dissipated_energy": lambda v: v.col("e_diss").copy(),
+    "potential_energy": _friction_energy,
+}
+
+#: contact area ESyS uses for the stresses: 0.7854 (r1 + r2)^2
+AREA = 0.7854
+
+
+def _in_contact_now(v):
+    d = v.d()
+    rs = v.rsum()
+    return (d * d).sum(axis=1) < rs * rs
+
+
+def _normal_now(v):
+    """|F_n| from the current positions (ESyS's getAbsMuFN, which despite its name has no mu)."""
+    d = v.d()
+    dist = norm(d)
+    return np.abs(v.prms.k_n(v) * (dist - v.rsum()))
+
+
+def _v_slip(v):
+    d = v.d()
+    touching = norm(d) <= v.rsum()
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n = d / norm(d)[:, None]
+    rel = v.p.vel[v.s2] - v.p.vel[v.s1]
+    tan = rel - (rel * n).sum(axis=1)[:, None] * n
+    return touching, norm(tan)
+
+
+FRICTION_CHECKED = {
+    "f_fric": lambda v: (_in_contact_now(v), norm(v.vec("shear_force"))),
+    "fric_stress": lambda v: (_in_contact_now(v),
+                              norm(v.vec("shear_force")) / (v.rsum() ** 2 * AREA)),
+    "f_normal": lambda v: (_touching(v), norm(v.vec("normal"))),
+    "normal_stress": lambda v: (_touching(v), norm(v.vec("normal")) / (v.rsum() ** 2 * AREA)),
+    "muF_n": lambda v: (_in_contact_now(v), _normal_now(v)),
+    "max_fric_stress": lambda v: (_in_contact_now(v), _normal_now(v) / (v.rsum() ** 2 * AREA)),
+    "v_slip": _v_slip,
+}
