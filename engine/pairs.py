@@ -94,7 +94,24 @@ class PairGroup:
         new = np.zeros((keys.shape[0], self.history.shape[1]))
         if self.history.shape[1] and self.keys.shape[0]:
             remap_rows(self.keys, self.history, keys, new)
+        fresh = ~np.isin(keys, self.keys)
         self.pi, self.pj, self.keys, self.history = pi, pj, keys, new
+        persistent = getattr(self.prms, "persistent", None)
+        if persistent is not None and old_keys is not None:
+            fresh |= ~persistent(sim, pi, pj)
+        self._init_rows(sim, fresh)
+
+    def _init_rows(self, sim, rows) -> None:
+        """History rows of pairs that have just joined the group: the law's
+        ``init_history(sim, pi, pj) -> rows`` if it has one (what ESyS's interaction
+        constructor sets), else zeros. A law with ``persistent(sim, pi, pj) -> mask`` (ESyS's
+        isPersistent, of its ParallelInteractionStorage_ED) keeps the history of only those
+        pairs at a neighbour rebuild; the others start again as new pairs."""
+        init = getattr(self.prms, "init_history", None)
+        if init is not None and self.history.shape[1]:
+            idx = np.flatnonzero(rows)
+            if idx.shape[0]:
+                self.history[idx] = init(sim, self.pi[idx], self.pj[idx])
 
     def admit(self, sim, keys: np.ndarray) -> None:
         """Pairs released by broken bonds join the group (those in the Verlet list): appended
@@ -112,6 +129,9 @@ class PairGroup:
         self.keys = np.concatenate([self.keys, nb.keys[sel]])
         self.history = np.concatenate(
             [self.history, np.zeros((int(sel.sum()), self.history.shape[1]))])
+        fresh = np.zeros(self.keys.shape[0], np.bool_)
+        fresh[-int(sel.sum()):] = True
+        self._init_rows(sim, fresh)
         if sim.pairs_in_key_order:
             order = np.argsort(self.keys, kind="stable")
             self.pi, self.pj, self.keys = self.pi[order], self.pj[order], self.keys[order]
@@ -130,3 +150,4 @@ class RebuiltPairGroup(PairGroup):
         super().on_rebuild(sim, old_keys)
         if old_keys is not None:
             self.history[:] = 0.0
+            self._init_rows(sim, np.ones(self.keys.shape[0], np.bool_))

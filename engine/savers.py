@@ -203,6 +203,12 @@ def _view(sim, group, tag=None) -> InteractionView:
     optionally only those with a particle whose tag fits (ESyS hasTag)."""
     s1, s2 = (group.s1, group.s2) if group.category == "bond" else (group.pi, group.pj)
     rows = np.arange(s1.shape[0])[sim.counted_here(s1, s2)]
+    if (group.category == "pair" and sim.step == 0
+            and not getattr(group, "esys_listed_before_start", False)):
+        # ESyS saves step 0 before its first neighbour search: an unbonded group has no
+        # interactions yet unless createExclusion updated it (measured, tests/data/
+        # esys_isavers/friction2d, rot3d)
+        rows = rows[:0]
     if tag is not None:
         t, m = int(tag[0]), int(tag[1])
         tags = sim.particles.tag
@@ -224,10 +230,11 @@ def interaction_values(sim, group, kind: str, field: str, tag=None):
 
 
 def _sequential_sum(values: np.ndarray):
-    """The sum in order, one addition after another (as ESyS sums a field)."""
+    """The sum in order, one addition after another, from 0 (as ESyS sums a field: so a sum of
+    negative zeros is +0)."""
     if values.shape[0] == 0:
         return np.zeros(values.shape[1:]) if values.ndim > 1 else 0.0
-    return np.cumsum(values, axis=0)[-1]
+    return 0.0 + np.cumsum(values, axis=0)[-1]
 
 
 def interaction_sum(sim, group, kind: str, field: str, tag=None):
@@ -244,7 +251,9 @@ def interaction_records(sim, group, kind: str, field: str, tag=None) -> dict:
     """Every interaction's ids, positions, radii, position and value (the "interaction_raw"
     spec), gathered over the ranks in rank order (each interaction once)."""
     if law_fields(group) is None:
-        check_field(group, kind, "")  # raises: no per-interaction values without fields
+        raise ValueError(f"interaction group {group.name!r} ({type(prms_of(group)).__name__}) "
+                         f"declares no per-interaction fields (only SUM of "
+                         f"{', '.join(field_names(group, kind)) or 'nothing'})")
     v, values = interaction_values(sim, group, kind, field, tag)
     p = sim.particles
     pos_fn = law_fields(group).position

@@ -13,7 +13,16 @@ or, for an unknown name, fall back to DX):
       also with a trigger: createFieldSaver(MaxTriggerPrms(...), prms)
   WallVectorFieldSaverPrms (Position, Force)       RAW_SERIES   (2.3.5 has no wall scalar saver)
   TriangleScalarFieldSaverPrms (pressure), TriangleVectorFieldSaverPrms (force)    RAW
-  InteractionScalarFieldSaverPrms (count, potential_energy)      SUM
+  InteractionScalarFieldSaverPrms       SUM, RAW, RAW2, RAW_WITH_ID, RAW_WITH_POS_ID, DX
+      (2.3.5 crashes on MAX and writes nothing for RAW_SERIES)
+  InteractionVectorFieldSaverPrms       SUM, RAW2, RAW_WITH_ID, RAW_WITH_POS_ID, DX
+      (2.3.5 writes nothing for RAW, MAX, RAW_SERIES)
+  CheckedInteractionScalarFieldSaverPrms     SUM, RAW, RAW2, RAW_WITH_ID, DX
+  TaggedInteractionScalarFieldSaverPrms (+ tag, mask)   the same as the untagged one; only
+      SUM, RAW and DX select by tag (2.3.5)
+  CheckedInteractionVectorFieldSaverPrms     none (2.3.5 hangs): a one-line ValueError
+      Interaction field names are those the group's law declares (engine/laws/fields.py);
+      ESyS's tables per law are in each law's docstring.
 
 Field names follow the particle type (engine/fields.py: e_kin_linear, e_kin_rot and
 ang_velocity are RotSphere's only; ESyS would crash on a NULL field function there).
@@ -44,8 +53,8 @@ from dataclasses import fields as dc_fields
 import numpy as np
 
 from engine import fields
-from engine.compat import formats, unsupported
-from engine.savers import INTERACTION_SCALARS, PARTICLE_SCALARS, Saver, Schedule
+from engine.compat import formats
+from engine.savers import PARTICLE_SCALARS, Saver, Schedule, check_field
 
 _open_sinks: "weakref.WeakSet[TextSink]" = weakref.WeakSet()
 
@@ -437,10 +446,7 @@ class TriangleVectorFieldSaverPrms(_TriangleSaverPrms):
 
 # ---------------------------------------------------------------------------- interactions, walls
 @dataclass(frozen=True)
-class InteractionScalarFieldSaverPrms:
-    """ESyS InteractionScalarFieldSaverPrms(interactionName, fieldName, fileName, fileFormat,
-    beginTimeStep, endTimeStep, timeStepIncr)."""
-
+class _InteractionSaverPrms:
     interactionName: str
     fieldName: str
     fileName: str
@@ -449,21 +455,115 @@ class InteractionScalarFieldSaverPrms:
     endTimeStep: int
     timeStepIncr: int
 
+    __post_init__ = _SaverPrms.__post_init__
+    schedule = _SaverPrms.schedule
+    _format = _SaverPrms._format
+
+    _kind = "scalar"                  # "scalar", "checked" or "vector" (engine.savers)
+    _formats = ("SUM", "RAW", "RAW2", "RAW_WITH_ID", "RAW_WITH_POS_ID", "DX")
+    _tagged_formats = ()              # formats whose values respect the tag (Tagged savers)
+
+    def _tag(self):
+        return None
+
     def make_saver(self, sim) -> Saver:
-        group = sim.group(self.interactionName)
-        if self.fieldName not in INTERACTION_SCALARS:
-            raise unsupported(f"InteractionScalarFieldSaverPrms fieldName={self.fieldName!r}",
-                              "supported: " + ", ".join(INTERACTION_SCALARS))
-        if self.fileFormat != "SUM":
-            raise unsupported(f"InteractionScalarFieldSaverPrms fileFormat={self.fileFormat!r}",
-                              "supported: SUM")
-        if self.fieldName == "potential_energy" and group.category != "bond":
-            raise unsupported(f"InteractionScalarFieldSaverPrms potential_energy of "
-                              f"{type(group.prms).__name__}", "supported for bonded groups")
-        spec = {"kind": "interaction_scalar", "group": group.name, "field": self.fieldName}
-        return Saver(self.fileName, spec,
-                     Schedule(self.beginTimeStep, self.endTimeStep, self.timeStepIncr),
-                     TextSink(self.fileName, _e10))
+        who = type(self).__name__
+        try:
+            group = sim.group(self.interactionName)
+        except ValueError as e:
+            raise ValueError(f"{who}: {e}") from None
+        try:
+            check_field(group, self._kind, self.fieldName)
+        except ValueError as e:
+            raise ValueError(f"{who}: {e}") from None
+        fmt = self._format(self._formats)
+        tag = self._tag() if (not self._tagged_formats or fmt in self._tagged_formats) else None
+        base = {"group": group.name, "field": self.fieldName}
+        if tag is not None:
+            base["tag"] = tag
+        if fmt == "SUM":
+            kind = {"scalar": "interaction_scalar", "checked": "interaction_checked",
+                    "vector": "interaction_vector"}[self._kind]
+            render = (lambda v: formats.vec(v)) if self._kind == "vector" else _e10
+            return Saver(self.fileName, {"kind": kind, **base}, self.schedule(),
+                         TextSink(self.fileName, render))
+        spec = {"kind": "interaction_raw", "value": self._kind, **base}
+        if fmt == "DX":
+            field = self.fieldName
+            render = lambda rec: formats.dx(field, rec["ipos"], rec["value"])  # noqa: E731
+        else:
+            render = formats.INTERACTION_WRITERS[fmt]
+        return Saver(self.fileName, spec, self.schedule(), StepFiles(self.fileName, fmt, render))
+
+
+@dataclass(frozen=True)
+class InteractionScalarFieldSaverPrms(_InteractionSaverPrms):
+    """ESyS InteractionScalarFieldSaverPrms(interactionName, fieldName, fileName, fileFormat,
+    beginTimeStep, endTimeStep, timeStepIncr): a scalar field of the group's law (engine/laws/
+    fields.py), SUM, RAW, RAW2, RAW_WITH_ID, RAW_WITH_POS_ID or DX."""
+
+
+@dataclass(frozen=True)
+class CheckedInteractionScalarFieldSaverPrms(_InteractionSaverPrms):
+    """ESyS CheckedInteractionScalarFieldSaverPrms(interactionName, fieldName, fileName,
+    fileFormat, beginTimeStep, endTimeStep, timeStepIncr): a checked scalar field (only the
+    interactions where it is valid), SUM, RAW, RAW2, RAW_WITH_ID or DX (2.3.5 hangs on
+    RAW_WITH_POS_ID: its checked slave does not implement it)."""
+
+    _kind = "checked"
+    _formats = ("SUM", "RAW", "RAW2", "RAW_WITH_ID", "DX")
+
+
+@dataclass(frozen=True)
+class TaggedInteractionScalarFieldSaverPrms(_InteractionSaverPrms):
+    """ESyS TaggedInteractionScalarFieldSaverPrms(interactionName, fieldName, fileName,
+    fileFormat, beginTimeStep, endTimeStep, timeStepIncr, tag, mask): a scalar field over the
+    interactions with a particle whose tag & mask == tag & mask. As in 2.3.5 only SUM, RAW and
+    DX respect the tag; RAW2, RAW_WITH_ID and RAW_WITH_POS_ID write every interaction (its
+    tagged slave inherits them from the untagged one; measured, tests/data/esys_isavers/
+    friction2d)."""
+
+    tag: int
+    mask: int
+
+    _tagged_formats = ("SUM", "RAW", "DX")
+
+    def __post_init__(self):
+        _SaverPrms.__post_init__(self)
+        for f in ("tag", "mask"):
+            _check_int(type(self).__name__, f, getattr(self, f))
+
+    def _tag(self):
+        return (int(self.tag), int(self.mask))
+
+
+@dataclass(frozen=True)
+class InteractionVectorFieldSaverPrms(_InteractionSaverPrms):
+    """ESyS InteractionVectorFieldSaverPrms(interactionName, fieldName, fileName, fileFormat,
+    beginTimeStep, endTimeStep, timeStepIncr): a vector field (force, normal_force, ...), SUM
+    (a Vec3 line), RAW2, RAW_WITH_ID, RAW_WITH_POS_ID or DX (2.3.5 writes nothing for RAW, MAX
+    and RAW_SERIES)."""
+
+    _kind = "vector"
+    _formats = ("SUM", "RAW2", "RAW_WITH_ID", "RAW_WITH_POS_ID", "DX")
+
+
+@dataclass(frozen=True)
+class CheckedInteractionVectorFieldSaverPrms(_InteractionSaverPrms):
+    """ESyS CheckedInteractionVectorFieldSaverPrms(interactionName, fieldName, fileName,
+    fileFormat, beginTimeStep, endTimeStep, timeStepIncr). ESyS 2.3.5 has no checked vector
+    interaction field: its workers make no field slave ("NULL pointer in m_field_slaves!") and
+    the run hangs at the first save; createFieldSaver with it is a one-line ValueError."""
+
+    def make_saver(self, sim) -> Saver:
+        raise ValueError("CheckedInteractionVectorFieldSaverPrms: ESyS 2.3.5 has no checked "
+                         "vector interaction fields (its run hangs at the first save); use "
+                         "InteractionVectorFieldSaverPrms")
+
+
+INTERACTION_SAVER_PRMS = (InteractionScalarFieldSaverPrms, CheckedInteractionScalarFieldSaverPrms,
+                          TaggedInteractionScalarFieldSaverPrms, InteractionVectorFieldSaverPrms,
+                          CheckedInteractionVectorFieldSaverPrms)
 
 
 @dataclass(frozen=True)
@@ -500,5 +600,4 @@ PARTICLE_SAVER_PRMS = (ParticleScalarFieldSaverPrms, ParticleVectorFieldSaverPrm
                        TaggedParticleScalarFieldSaverPrms, TaggedParticleVectorFieldSaverPrms)
 TRIGGERED_SAVER_PRMS = (ParticleVectorFieldSaverPrms, TaggedParticleVectorFieldSaverPrms)
 TRIANGLE_SAVER_PRMS = (TriangleScalarFieldSaverPrms, TriangleVectorFieldSaverPrms)
-FIELD_SAVER_PRMS = (*PARTICLE_SAVER_PRMS, InteractionScalarFieldSaverPrms,
-                    WallVectorFieldSaverPrms)
+FIELD_SAVER_PRMS = (*PARTICLE_SAVER_PRMS, *INTERACTION_SAVER_PRMS, WallVectorFieldSaverPrms)

@@ -138,3 +138,43 @@ def pov(pos: Iterable, rad: Iterable) -> str:
     return head + "".join(
         f"sphere {{ <{num(p[0])} , {num(p[1])} , {num(p[2])} > , {num(r)}\n"
         f" texture {{ rgb < 1.0,0.5,0.5 > }} }}\n" for p, r in zip(pos, rad))
+
+
+# ------------------------------------------------------------ interaction field savers
+# (Fields/InteractionFieldMaster.cpp, VectorInteractionFieldMaster.cpp). A saved step is a
+# record of arrays (engine.savers.interaction_records): id1, id2, pos1, rad1, pos2, rad2, ipos
+# (the interaction's position, ESyS getPos) and value ((n,) or (n, 3)), one row per interaction
+# in the order the workers keep them. Every number through ``num``, ids as ints.
+
+def _value(v) -> str:
+    return vec(v) if np.ndim(v) == 1 else num(v)
+
+
+def interaction_raw(rec) -> str:
+    """RAW: ``ipx ipy ipz v`` (or ``... vx vy vz``) per interaction."""
+    return "".join(f"{vec(p)} {_value(v)}\n" for p, v in zip(rec["ipos"], rec["value"]))
+
+
+def interaction_raw2(rec) -> str:
+    """RAW2: ``p1x p1y p1z r1 p2x p2y p2z r2 ipx ipy ipz v`` per interaction."""
+    return "".join(f"{vec(a)} {num(ra)} {vec(b)} {num(rb)} {vec(p)} {_value(v)}\n"
+                   for a, ra, b, rb, p, v in zip(rec["pos1"], rec["rad1"], rec["pos2"],
+                                                 rec["rad2"], rec["ipos"], rec["value"]))
+
+
+def interaction_raw_with_id(rec) -> str:
+    """RAW_WITH_ID: ``id1 id2 ipx ipy ipz v`` per interaction."""
+    return "".join(f"{int(i)} {int(j)} {vec(p)} {_value(v)}\n"
+                   for i, j, p, v in zip(rec["id1"], rec["id2"], rec["ipos"], rec["value"]))
+
+
+def interaction_raw_with_pos_id(rec) -> str:
+    """RAW_WITH_POS_ID: ``id1 id2 p1x p1y p1z p2x p2y p2z ipx ipy ipz v`` per interaction."""
+    return "".join(f"{int(i)} {int(j)} {vec(a)} {vec(b)} {vec(p)} {_value(v)}\n"
+                   for i, j, a, b, p, v in zip(rec["id1"], rec["id2"], rec["pos1"], rec["pos2"],
+                                               rec["ipos"], rec["value"]))
+
+
+INTERACTION_WRITERS = {"RAW": interaction_raw, "RAW2": interaction_raw2,
+                       "RAW_WITH_ID": interaction_raw_with_id,
+                       "RAW_WITH_POS_ID": interaction_raw_with_pos_id}

@@ -27,9 +27,9 @@ import numpy as np
 from engine.compat import StubMethod, UnsupportedEsysCall, stub, unsupported, unsupported_name
 from engine.compat.fieldsavers import (
     FIELD_SAVER_PRMS,
+    INTERACTION_SAVER_PRMS,
     TRIANGLE_SAVER_PRMS,
     TRIGGERED_SAVER_PRMS,
-    InteractionScalarFieldSaverPrms,
     MaxTriggerPrms,
     ParticleScalarFieldSaverPrms,
     ParticleVectorFieldSaverPrms,
@@ -538,7 +538,8 @@ class WallFieldSaverPrms(FieldSaverPrms):
 for _cls in (ParticleScalarFieldSaverPrms, ParticleVectorFieldSaverPrms,
              TaggedParticleScalarFieldSaverPrms, TaggedParticleVectorFieldSaverPrms):
     ParticleFieldSaverPrms.register(_cls)
-InteractionFieldSaverPrms.register(InteractionScalarFieldSaverPrms)
+for _cls in INTERACTION_SAVER_PRMS:
+    InteractionFieldSaverPrms.register(_cls)
 WallFieldSaverPrms.register(WallVectorFieldSaverPrms)
 
 
@@ -1276,7 +1277,17 @@ class LsmMpi:
         sim.add_connections(id1, id2, tag)
 
     def createExclusion(self, interactionName1, interactionName2):
-        self._engine().create_exclusion(interactionName1, interactionName2)
+        sim = self._engine()
+        sim.create_exclusion(interactionName1, interactionName2)
+        # ESyS's addExIG calls updateInteractions, which (re)builds the unbonded groups' lists
+        # only if the particles changed since the last such update: before the run the first
+        # createExclusion (after the last particle was added) fills every unbonded group made
+        # so far, and they have interactions at the step-0 saves, while groups made later do
+        # not (measured, tests/data/esys_isavers/rot3d; engine/savers.py)
+        if not sim.started and getattr(self, "_esys_listed_at", None) != sim.particles.n:
+            self._esys_listed_at = sim.particles.n
+            for g in sim.pair_groups:
+                g.esys_listed_before_start = True
 
     def readGeometry(self, fileName):
         """ESyS readGeometry: particles (mass from unit density: 4/3 pi r^3, 2D pi r^2) and
@@ -1538,6 +1549,7 @@ _unsupported = {n: stub(f"esys.lsm.{n}") for n in in_section("esys.lsm")
                 if n not in prms_classes()}
 globals().update(_unsupported)
 globals().update(prms_classes())    # every registered law, by its ESyS name
+globals().update({c.__name__: c for c in INTERACTION_SAVER_PRMS})
 
 UNSUPPORTED_NAMES = tuple(_unsupported)
 
@@ -1546,7 +1558,8 @@ __all__ = [
     "UnsupportedEsysCall", "ParticleScalarFieldSaverPrms", "ParticleVectorFieldSaverPrms",
     "TaggedParticleScalarFieldSaverPrms", "TaggedParticleVectorFieldSaverPrms",
     "TriangleScalarFieldSaverPrms", "TriangleVectorFieldSaverPrms", "MaxTriggerPrms",
-    "InteractionScalarFieldSaverPrms", "WallVectorFieldSaverPrms", "RestartCheckPointPrms",
+    *(c.__name__ for c in INTERACTION_SAVER_PRMS), "WallVectorFieldSaverPrms",
+    "RestartCheckPointPrms",
     "InteractionPrms", "DampingPrms", "FieldSaverPrms", "ParticleFieldSaverPrms",
     "InteractionFieldSaverPrms", "WallFieldSaverPrms", "checkMpiDimensions", "checkParticleType",
     "setVerbosity", "setVerbosityLevel",

@@ -34,9 +34,6 @@ UNSUPPORTED: dict[str, str] = {
         # interaction-group handles and their id-pair containers
         "InteractionGroup", "BondInteractionGroup", "ParticleIdPair", "ParticleIdPairSet",
         "ParticleIdPairVector",
-        # field savers and their trigger
-        "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
-        "InteractionVectorFieldSaverPrms", "TaggedInteractionScalarFieldSaverPrms",
     )},
     "esys.lsm.RotSphereVi": _PARTICLE_TYPE,
     "esys.lsm.RotThermalSphere": _PARTICLE_TYPE,

@@ -6,7 +6,7 @@ A law declares its fields once, in its own file, and hands them to its registrat
     FIELDS = Fields(
         scalar={"count": count_one,
                 "potential_energy": lambda v: 0.5 * (v.vec("force") ** 2).sum(1) / v.prms.k(v)},
-        vector={"force": lambda v: v.on_first(v.vec("force"))},
+        vector={"force": lambda v: v.esys(v.vec("force"))},
         checked={"f_normal": lambda v: (v.col("touching") > 0, norm(v.vec("normal")))},
         position=lambda v: v.vec("cpos"))
 
@@ -23,9 +23,10 @@ columns (pair laws) or its per-bond state columns (bond laws), named by ``histor
 ``state_columns``; ``v.col(name)`` and ``v.vec(prefix)`` read them.
 
 Orientation: ESyS's first particle p1 of a pair interaction is the one with the smaller id; of a
-bond, the first particle of its connection (the group's s1). Laws store vectors as acting on the
-group's first slot (pi of a pair group, s1 of a bond group); ``v.on_first(x)`` turns such a vector
-into the one on ESyS's p1, ``v.on_second(x)`` on p2.
+bond, the first particle of its connection (the group's s1). Laws store ESyS's vectors as ESyS
+computes them with the group's first slot (pi of a pair group, s1 of a bond group) as p1 (e.g.
+the elastic m_force = D k (d - r0)/d with D = x1 - x2, the force on p2); ``v.esys(x)`` negates
+them where that slot is ESyS's p2 (``flip``). Storing them that way keeps ESyS's signed zeros.
 """
 from __future__ import annotations
 
@@ -92,12 +93,10 @@ class InteractionView:
         k = self._names.index(prefix + "_x")
         return self._data[:, k:k + 3]
 
-    def on_first(self, x: np.ndarray) -> np.ndarray:
-        """A vector stored as acting on the group's first slot, as acting on ESyS's p1."""
+    def esys(self, x: np.ndarray) -> np.ndarray:
+        """A vector stored in ESyS's convention with the group's first slot as p1, for ESyS's
+        actual p1 (negated where ``flip``)."""
         return np.where(self.flip[:, None], -x, x)
-
-    def on_second(self, x: np.ndarray) -> np.ndarray:
-        return -self.on_first(x)
 
     def const(self, k: int) -> np.ndarray:
         """Column k of a bond group's per-bond constants."""
@@ -138,6 +137,30 @@ def zeros(v: InteractionView) -> np.ndarray:
     return np.zeros(v.n)
 
 
+def first_contact_history(names: tuple[str, ...]):
+    """An ``init_history`` for a law whose ESyS constructor sets the contact point to
+    x1 + (x2 - x1) r1/(r1 + r2) (the frictional laws): zeros but the cpos columns."""
+    k = names.index("cpos_x")
+
+    def init_history(sim, pi, pj):
+        p = sim.particles
+        flip = p.id[pi] > p.id[pj]
+        a, b = np.where(flip, pj, pi), np.where(flip, pi, pj)
+        d = min_image_rows(p.pos[a] - p.pos[b], sim.domain)
+        out = np.zeros((pi.shape[0], len(names)))
+        out[:, k:k + 3] = p.pos[a] + (-d) * p.rad[a][:, None] / (p.rad[a] + p.rad[b])[:, None]
+        return out
+    return init_history
+
+
+def touching_now(sim, pi, pj) -> np.ndarray:
+    """ESyS's isPersistent of the frictional laws: d^2 <= (r1 + r2)^2 now."""
+    p = sim.particles
+    d = min_image_rows(p.pos[pi] - p.pos[pj], sim.domain)
+    rs = p.rad[pi] + p.rad[pj]
+    return (d * d).sum(axis=1) <= rs * rs
+
+
 def stored_position(v: InteractionView) -> np.ndarray:
     """The contact point the kernel stored in columns cpos_x, cpos_y, cpos_z."""
     return v.vec("cpos")
@@ -152,6 +175,8 @@ def xyz(prefix: str) -> tuple[str, str, str]:
 # (ESyS CFrictionInteraction / CRotFrictionInteraction / the Hertz friction laws). They read the
 # history columns shear_force_*, normal_* (F_n on the group's first particle), touching,
 # slipping and e_diss, and the law's stiffnesses prms.k_n(view), prms.k_s(view) (ESyS m_k, m_ks).
+# normal_* is ESyS's m_normal_force (the normal force on p2), shear_force_* its m_Ffric (the shear
+# force on p1).
 
 def _touching(v):
     return v.col("touching") > 0

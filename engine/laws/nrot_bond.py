@@ -6,7 +6,7 @@
     k_eff = normalK (r1 + r2)/4 in 3D, normalK/(r1 + r2) in 2D when scaling, else normalK
 The bond breaks, at the start of a step and with the last step's distance, when
 d - r0 > breakDistance * r0 (breakDistance is relative). Potential energy 0.5 |F|^2 / k_eff.
-State per bond (from the last force computation, as ESyS keeps it): d, |F|, F on particle 1 and
+State per bond (from the last force computation, as ESyS keeps it): d, |F|, F on particle 2 and
 the point c = x2 + r2/r0 (x1 - x2). Fields (ESyS CBondedInteraction): count, potential_energy,
 strain (r0 - d)/r0 (compression positive), breaking_criterion d - breakDistance r0 (ESyS's
 m_dist - m_break, as its source and binary have it), force (ESyS's m_force: F on particle 2).
@@ -39,9 +39,9 @@ def nrot_bond_forces(pos, rad, s1, s2, const, state, periodic_x, lx, force):
         f = const[b, K_EFF] * (d - (rad[i] + rad[j])) / d
         state[b, DIST] = d
         state[b, FORCE] = abs(f) * d
-        state[b, FX] = -(f * dx)
-        state[b, FX + 1] = -(f * dy)
-        state[b, FX + 2] = -(f * dz)
+        state[b, FX] = f * dx          # ESyS's m_force, the force on particle 2
+        state[b, FX + 1] = f * dy
+        state[b, FX + 2] = f * dz
         a = rad[j] / (rad[i] + rad[j])
         state[b, CX] = pos[j, 0] + a * dx
         state[b, CX + 1] = pos[j, 1] + a * dy
@@ -58,7 +58,7 @@ FIELDS = Fields(
     scalar={"count": count_one, "potential_energy": _energy,
             "strain": lambda v: (v.rsum() - v.col("dist")) / v.rsum(),
             "breaking_criterion": lambda v: v.col("dist") - v.const(BREAK)},
-    vector={"force": lambda v: v.on_second(v.vec("force"))},
+    vector={"force": lambda v: v.vec("force").copy()},
     position=stored_position)
 
 

@@ -5,11 +5,12 @@
     else normalK.
 Units: normalK is force / length (scaled: force / length^2 in 3D).
 History per pair (not read by the force, kept for the field savers as ESyS keeps them in the
-interaction): the last force on particle 1 and contact point c = x2 + r2/(r1 + r2) (x1 - x2),
+interaction): the last force on particle 2 and contact point c = x2 + r2/(r1 + r2) (x1 - x2),
 both left as they were while the spheres do not touch and zeroed at each neighbour-list rebuild
 (ESyS's ParallelInteractionStorage_NE recreates its interactions then; measured,
 tests/data/esys_isavers/bond3d). Fields (ESyS CElasticInteraction): count (1 per pair of the
-group's list), potential_energy 0.5 |F|^2 / k_eff, force (on the particle of smaller id).
+group's list), potential_energy 0.5 |F|^2 / k_eff, force (ESyS's m_force: the force on the
+particle of larger id).
 """
 from __future__ import annotations
 
@@ -40,19 +41,26 @@ def scaled_stiffness(k: float, rsum: float, mode: int) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def elastic_pair_forces(pos, rad, pi, pj, k, mode, periodic_x, lx, force, hist):
+def elastic_pair_forces(pos, rad, pi, pj, k, mode, periodic_x, lx, force, hist, reset):
     """Linear repulsion k_eff (r1 + r2 - d) along the centre line, k_eff = scaled_stiffness;
-    hist[q] = (force on i, contact point) of the pairs in contact (ELASTIC_HISTORY)."""
+    hist[q] = (force on j, contact point) of the pairs in contact (ELASTIC_HISTORY); with
+    ``reset`` the stored force of pairs apart is zeroed (RotElastic), else kept (NRotElastic)."""
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
-        if d2 < rsum * rsum:
+        if d2 >= rsum * rsum:
+            if reset:
+                hist[q, 0] = 0.0
+                hist[q, 1] = 0.0
+                hist[q, 2] = 0.0
+        else:
             d = np.sqrt(d2)
             f = scaled_stiffness(k, rsum, mode) * (rsum - d) / d
             add_pair_force(force, i, j, f * dx, f * dy, f * dz)
-            store_contact(hist, q, 0, f * dx, f * dy, f * dz, pos, j, rad[j] / rsum, dx, dy, dz)
+            store_contact(hist, q, 0, -(f * dx), -(f * dy), -(f * dz), pos, j, rad[j] / rsum,
+                          dx, dy, dz)
 
 
 @njit(cache=True, error_model="numpy")
@@ -76,7 +84,7 @@ def elastic_fields(k_eff) -> Fields:
         f = v.vec("force")
         return 0.5 * (f * f).sum(axis=1) / k_eff(v)
     return Fields(scalar={"count": count_one, "potential_energy": energy},
-                  vector={"force": lambda v: v.on_first(v.vec("force"))},
+                  vector={"force": lambda v: v.esys(v.vec("force"))},
                   position=stored_position)
 
 
@@ -110,4 +118,4 @@ class NRotElasticPrms:
         else:
             mode = SCALE_INVERSE if ctx.two_d else SCALE_QUARTER
         elastic_pair_forces(p.pos, p.rad, pi, pj, self.normalK, mode, ctx.periodic_x, ctx.lx,
-                            p.force, hist)
+                            p.force, hist, False)

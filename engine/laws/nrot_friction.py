@@ -6,7 +6,7 @@ While d < r1 + r2 (n = (x1 - x2)/d, f = (r1 + r2)/2 in 3D and 1 in 2D when scali
     F_s = F_s + shearK f ds;  if |F_s| > dynamicMu |F_n|: F_s = F_s dynamicMu |F_n| / |F_s|
     particle 1 gets F_n + F_s, particle 2 gets -(F_n + F_s)
 Out of contact the shear spring F_s is reset to zero. History: F_s (3 values per pair), and for
-the field savers (as ESyS keeps them in the interaction): F_n on particle 1, the touching and
+the field savers (as ESyS keeps them in the interaction): F_n on particle 2, the touching and
 slipping flags, the energy dissipated in the step |F_s . ds| (while slipping), and the contact
 point c = x2 + r2/(r1 + r2) (x1 - x2) (kept while apart). Out of contact all but c are zero.
 Units: normalK, shearK force / length; dynamicMu dimensionless. ``scaling`` defaults to False.
@@ -22,7 +22,15 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_bool, check_name, check_nonneg, check_positive
-from engine.laws.fields import FRICTION_CHECKED, FRICTION_SCALARS, Fields, stored_position, xyz
+from engine.laws.fields import (
+    FRICTION_CHECKED,
+    FRICTION_SCALARS,
+    Fields,
+    first_contact_history,
+    stored_position,
+    touching_now,
+    xyz,
+)
 from engine.laws.nrot_elastic import store_contact
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
@@ -78,8 +86,8 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
         shear[q, 0] = fsx
         shear[q, 1] = fsy
         shear[q, 2] = fsz
-        store_contact(shear, q, 3, fn_mag * nx, fn_mag * ny, fn_mag * nz, pos, j, rad[j] / rsum,
-                      dx, dy, dz)
+        store_contact(shear, q, 3, -(fn_mag * nx), -(fn_mag * ny), -(fn_mag * nz), pos, j,
+                      rad[j] / rsum, dx, dy, dz)
         shear[q, 9] = 1.0
         shear[q, 10] = 1.0 if slipping else 0.0
         shear[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
@@ -99,8 +107,8 @@ def _shear_stiffness(v):
 
 
 FIELDS = Fields(scalar=FRICTION_SCALARS, checked=FRICTION_CHECKED,
-                vector={"force": lambda v: v.on_first(v.vec("shear_force") + v.vec("normal")),
-                        "normal_force": lambda v: v.on_second(v.vec("normal"))},
+                vector={"force": lambda v: v.esys(v.vec("shear_force") - v.vec("normal")),
+                        "normal_force": lambda v: v.esys(v.vec("normal"))},
                 position=stored_position)
 
 
@@ -117,6 +125,8 @@ class NRotFrictionPrms:
 
     k_n = staticmethod(_stiffness)
     k_s = staticmethod(_shear_stiffness)
+    init_history = staticmethod(first_contact_history(HISTORY))
+    persistent = staticmethod(touching_now)
 
     def __post_init__(self):
         who = "NRotFrictionPrms"

@@ -6,7 +6,8 @@ A central force, so no torque:
 ESyS 2.3.5's workers ignore the ``scaling`` flag of RotElasticPrms and always scale like this; the
 flag is accepted for compatibility and has no effect (as in ESyS).
 History and fields as NRotElasticPrms (ESyS CRotElasticInteraction: count, potential_energy,
-force).
+force), except that the stored force is zeroed while the spheres are apart (ESyS's RotElastic
+does that, its NRotElastic keeps the last force; the contact point stays in both).
 """
 from __future__ import annotations
 
@@ -49,4 +50,4 @@ class RotElasticPrms:
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         mode = SCALE_NONE if ctx.two_d else SCALE_HALF
         elastic_pair_forces(p.pos, p.rad, pi, pj, self.normalK, mode, ctx.periodic_x, ctx.lx,
-                            p.force, hist)
+                            p.force, hist, True)

@@ -23,7 +23,7 @@ While d < r1 + r2, with D = x1 - x2 and contact point c = x2 + r2/(r1 + r2) D:
     particle 1: force F_n + F_s, torque (c - x1) x F_s;  particle 2: the opposite force,
     torque (c - x2) x (-F_s)
 History per pair: F_s (3 values) and the slipping flag; and for the field savers (as ESyS keeps
-them in the interaction) F_n on particle 1, the contact point c (kept while apart), the touching
+them in the interaction) F_n on particle 2, the contact point c (kept while apart), the touching
 flag and the energy dissipated in the step |F_s . ds| (while slipping). Out of contact all but c
 are zero.
 Fields (ESyS CRotFrictionInteraction): fields.FRICTION_SCALARS plus slip_distance
@@ -47,7 +47,15 @@ from engine.laws.base import (
     check_poisson,
     check_positive,
 )
-from engine.laws.fields import FRICTION_SCALARS, Fields, norm, stored_position, xyz
+from engine.laws.fields import (
+    FRICTION_SCALARS,
+    Fields,
+    first_contact_history,
+    norm,
+    stored_position,
+    touching_now,
+    xyz,
+)
 from engine.laws.nrot_elastic import store_contact
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
@@ -117,7 +125,8 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, scale_m
         hist[q, 1] = fsy
         hist[q, 2] = fsz
         hist[q, 3] = 1.0 if slipping else 0.0
-        store_contact(hist, q, 4, fn_mag * nx, fn_mag * ny, fn_mag * nz, pos, j, a2, dx, dy, dz)
+        store_contact(hist, q, 4, -(fn_mag * nx), -(fn_mag * ny), -(fn_mag * nz), pos, j, a2,
+                      dx, dy, dz)
         hist[q, 10] = 1.0
         hist[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
         add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
@@ -161,10 +170,10 @@ def _slip_distance(v):
 
 ROT_FRICTION_FIELDS = Fields(
     scalar={**FRICTION_SCALARS, "slip_distance": _slip_distance},
-    vector={"force": lambda v: v.on_first(v.vec("shear_force") + v.vec("normal")),
-            "normal_force": lambda v: v.on_second(v.vec("normal")),
-            "tangential_force": lambda v: v.on_first(v.vec("shear_force")),
-            "frictional_force": lambda v: v.on_first(v.vec("shear_force"))},
+    vector={"force": lambda v: v.esys(v.vec("shear_force") - v.vec("normal")),
+            "normal_force": lambda v: v.esys(v.vec("normal")),
+            "tangential_force": lambda v: v.esys(v.vec("shear_force")),
+            "frictional_force": lambda v: v.esys(v.vec("shear_force"))},
     position=stored_position)
 
 
@@ -204,6 +213,9 @@ class FrictionPrms:
         object.__setattr__(self, "dynamicMu", check_nonneg(who, "dynamicMu", self.dynamicMu))
         object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
         _check_flags(who, self)
+
+    init_history = staticmethod(first_contact_history(ROT_FRICTION_HISTORY))
+    persistent = staticmethod(touching_now)
 
     @property
     def shear_modulus(self) -> float:
@@ -251,6 +263,9 @@ class RotFrictionPrms:
         object.__setattr__(self, "staticMu", check_nonneg(who, "staticMu", self.staticMu))
         object.__setattr__(self, "scaling", check_bool(who, "scaling", self.scaling))
         _check_flags(who, self)
+
+    init_history = staticmethod(first_contact_history(ROT_FRICTION_HISTORY))
+    persistent = staticmethod(touching_now)
 
     def _coefs(self, ctx):
         mode, f = _scaling(self.scaling, self.meanR_scaling, ctx)
