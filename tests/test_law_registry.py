@@ -32,7 +32,8 @@ def test_every_shipped_law_is_registered_once_with_its_esys_name():
                  "NRotBondedWallPrms", "NRotElasticTriMeshPrms", "GravityPrms",
                  "LinDampingPrms", "RotDampingPrms"):
         assert name in LAWS and hasattr(lsm, name)
-    assert LAWS["NRotFrictionPrms"].history_width == 3
+    assert LAWS["NRotFrictionPrms"].history[:3] == ("shear_force_x", "shear_force_y",
+                                                    "shear_force_z")
     assert LAWS["RotFrictionPrms"].rotational_only and LAWS["RotDampingPrms"].single
 
 

@@ -209,19 +209,19 @@ def test_friction_shear_resets_when_contact_breaks(make_sim):
                       vel=[[0, 0, 0], [0.5, 0.5, 0]])
     sim.add_interaction(NRotFrictionPrms("f", normalK=kn, dynamicMu=10.0, shearK=ks))
     sim.run(5)
-    hist = sim.pair_groups[0].history
+    hist = sim.pair_groups[0].history[:, :3]      # the shear spring (the rest: for savers)
     assert np.linalg.norm(hist) == pytest.approx(5 * ks * 0.5 * dt, rel=1e-2)
     sim.run(30)  # separated now (B moved 0.0175 up), but still in the Verlet list
     assert overlap(sim) < 0 and sim.neighbours.n_pairs == 1
     np.testing.assert_array_equal(sim.particles.force, 0.0)
-    np.testing.assert_array_equal(sim.pair_groups[0].history, 0.0)
+    np.testing.assert_array_equal(sim.pair_groups[0].history[:, :3], 0.0)
     # coming back into contact starts a fresh spring: one increment only
     sim.particles.vel[1] = [0.5, -0.5, 0.0]
     for _ in range(60):
         sim.step_once()
         if np.any(sim.particles.force[1] != 0):
             break
-    shear = np.linalg.norm(sim.pair_groups[0].history)
+    shear = np.linalg.norm(sim.pair_groups[0].history[:, :3])
     assert 0 < shear == pytest.approx(ks * 0.5 * dt, rel=2e-2)
 
 

@@ -1,3 +1,12 @@
+# Probe of what ESyS 2.3.5 does with the interaction saver formats dembatch refuses (not a test
+# case: run with which.txt holding e.g. "s:bonds:count:MAX"). Measured on Debian's build:
+#   scalar MAX (plain or checked, bond or pair group)  segfaults (writeAsMAX of an empty vector)
+#   scalar RAW_SERIES     prints "writeAsRAW_SERIES not implemented", writes nothing
+#   vector MAX, RAW_SERIES, RAW   write nothing
+#   CheckedInteractionVectorFieldSaverPrms   "NULL pointer in m_field_slaves!", hangs
+#   checked or tagged scalar RAW_WITH_POS_ID   hangs (SendDataWithPosID not implemented)
+#   an unknown fieldName  "ERROR - invalid name ...", then segfaults
+#   an unknown fileFormat  falls back to DX and writes nothing ("wrong m_write_type")
 from esys.lsm import *
 from esys.lsm.util import Vec3, BoundingBox
 from esys.lsm.geometry import TaggedIdConnection
