@@ -34,6 +34,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from numba import njit
 
 from engine.neighbours import min_image_rows
 
@@ -159,6 +160,29 @@ def touching_now(sim, pi, pj) -> np.ndarray:
     d = min_image_rows(p.pos[pi] - p.pos[pj], sim.domain)
     rs = p.rad[pi] + p.rad[pj]
     return (d * d).sum(axis=1) <= rs * rs
+
+
+#: per-pair history of the Hertzian elastic laws (for the field savers): ESyS's m_force (the
+#: force on p1) and m_dn (the overlap), zero while apart
+HERTZ_HISTORY = ("force_x", "force_y", "force_z", "dn")
+
+
+def hertz_fields() -> Fields:
+    """ESyS CHertzianElasticInteraction's / CHertzianViscoElasticInteraction's fields: count,
+    potential_energy 0.4 |F| dn, force. Their getPos returns a contact point calcForces never
+    sets (m_cpos): written as 0 0 0."""
+    return Fields(scalar={"count": count_one,
+                          "potential_energy": lambda v: 0.4 * norm(v.vec("force")) * v.col("dn")},
+                  vector={"force": lambda v: v.esys(v.vec("force"))},
+                  position=lambda v: np.zeros((v.n, 3)))
+
+
+@njit(cache=True, error_model="numpy")
+def store_hertz(hist, q, fx, fy, fz, dn):
+    hist[q, 0] = fx
+    hist[q, 1] = fy
+    hist[q, 2] = fz
+    hist[q, 3] = dn
 
 
 def stored_position(v: InteractionView) -> np.ndarray:

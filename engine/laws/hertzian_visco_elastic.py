@@ -6,7 +6,10 @@ dn' = -n . (v1 - v2) and effective radius R = 1 / (1/r1 + 1/r2):
     f   = 2 E sqrt(R) / (3 (1 - nu^2)) (dn^(3/2) + A sqrt(dn) dn')
     F_1 = max(f, 0) n,   F_2 = -F_1          (a contact never pulls)
 (note the prefactor 2/3 here against 1/2 in HertzianElasticPrms: both as ESyS 2.3.5's binary,
-tests/data/esys/j_hertzian_viscoelastic). On the centre line, so no torque; no history.
+tests/data/esys/j_hertzian_viscoelastic). On the centre line, so no torque. Per-pair history
+(for the field savers only): F_1 and dn, zero while apart. Fields (ESyS
+CHertzianViscoElasticInteraction): count, potential_energy 0.4 |F| dn, force
+(fields.hertz_fields).
 Parameters (ESyS names): A, damping constant (time); E, Young's modulus (force / length^2);
 nu, Poisson's ratio (dimensionless, -1 < nu < 0.5).
 """
@@ -18,6 +21,7 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_nonneg, check_poisson, check_positive
+from engine.laws.fields import HERTZ_HISTORY, hertz_fields, store_hertz
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 
@@ -35,7 +39,7 @@ def visco_normal_force(vel, rad, i, j, dx, dy, dz, d, coef, a):
 
 
 @njit(cache=True, error_model="numpy")
-def hertzian_visco_elastic_forces(pos, vel, rad, pi, pj, coef, a, periodic_x, lx, force):
+def hertzian_visco_elastic_forces(pos, vel, rad, pi, pj, coef, a, periodic_x, lx, force, hist):
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
@@ -45,9 +49,15 @@ def hertzian_visco_elastic_forces(pos, vel, rad, pi, pj, coef, a, periodic_x, lx
             d = np.sqrt(d2)
             f = visco_normal_force(vel, rad, i, j, dx, dy, dz, d, coef, a) / d
             add_pair_force(force, i, j, f * dx, f * dy, f * dz)
+            if f > 0.0:
+                store_hertz(hist, q, f * dx, f * dy, f * dz, rsum - d)
+            else:       # ESyS sets Vec3(0, 0, 0), no signed zeros
+                store_hertz(hist, q, 0.0, 0.0, 0.0, rsum - d)
+        else:
+            store_hertz(hist, q, 0.0, 0.0, 0.0, 0.0)
 
 
-@law("pair", count="interactions")
+@law("pair", history=HERTZ_HISTORY, count="interactions", fields=hertz_fields())
 @dataclass(frozen=True)
 class HertzianViscoElasticPrms:
     """ESyS HertzianViscoElasticPrms(name, A, E, nu); see the module docstring."""
@@ -67,4 +77,4 @@ class HertzianViscoElasticPrms:
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         coef = 2.0 * self.E / (3.0 * (1.0 - self.nu * self.nu))
         hertzian_visco_elastic_forces(p.pos, p.vel, p.rad, pi, pj, coef, self.A,
-                                      ctx.periodic_x, ctx.lx, p.force)
+                                      ctx.periodic_x, ctx.lx, p.force, hist)
