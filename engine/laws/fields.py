@@ -248,13 +248,55 @@ def _v_slip(v):
     return touching, norm(tan)
 
 
-FRICTION_CHECKED = {
-    "f_fric": lambda v: (_in_contact_now(v), norm(v.vec("shear_force"))),
-    "fric_stress": lambda v: (_in_contact_now(v),
-                              norm(v.vec("shear_force")) / (v.rsum() ** 2 * AREA)),
-    "f_normal": lambda v: (_touching(v), norm(v.vec("normal"))),
-    "normal_stress": lambda v: (_touching(v), norm(v.vec("normal")) / (v.rsum() ** 2 * AREA)),
-    "muF_n": lambda v: (_in_contact_now(v), _normal_now(v)),
-    "max_fric_stress": lambda v: (_in_contact_now(v), _normal_now(v) / (v.rsum() ** 2 * AREA)),
-    "v_slip": _v_slip,
-}
+#: per-pair history of the frictional laws with a slipping flag (RotFriction, FrictionPrms and
+#: the Hertz friction laws): the shear spring F_s and the flag (read by the force), then for the
+#: field savers the normal force, the contact point, the touching flag and the energy dissipated
+FRICTION_HISTORY = (("shear_force_x", "shear_force_y", "shear_force_z", "slipping")
+                    + ("normal_x", "normal_y", "normal_z", "cpos_x", "cpos_y", "cpos_z")
+                    + ("touching", "e_diss"))
+
+
+def friction_checked(normal_now) -> dict:
+    """The checked fields of ESyS's frictional interactions; ``normal_now(v)`` is |F_n| from the
+    current positions (getAbsMuFN, getMaxFricStress)."""
+    return {
+        "f_fric": lambda v: (_in_contact_now(v), norm(v.vec("shear_force"))),
+        "fric_stress": lambda v: (_in_contact_now(v),
+                                  norm(v.vec("shear_force")) / (v.rsum() ** 2 * AREA)),
+        "f_normal": lambda v: (_touching(v), norm(v.vec("normal"))),
+        "normal_stress": lambda v: (_touching(v),
+                                    norm(v.vec("normal")) / (v.rsum() ** 2 * AREA)),
+        "muF_n": lambda v: (_in_contact_now(v), normal_now(v)),
+        "max_fric_stress": lambda v: (_in_contact_now(v),
+                                      normal_now(v) / (v.rsum() ** 2 * AREA)),
+        "v_slip": _v_slip,
+    }
+
+
+FRICTION_CHECKED = friction_checked(_normal_now)
+
+
+def hertz_friction_fields(normal_now, young=lambda prms: prms.E) -> Fields:
+    """ESyS CHertzMindlinInteraction's / CHertzianViscoElasticFrictionInteraction's fields
+    (history as ROT_FRICTION_HISTORY, normal_* the normal force on p1 there): count, sticking,
+    slipping, dissipated_energy, potential_energy 0.5 |F_n|^2 / E (ESyS divides by E, Young's
+    modulus ``young(prms)``); checked
+    as the linear friction with ``normal_now`` the Hertz force now; vectors normal_force and
+    force = F_s - F_n (as ESyS 2.3.5 writes it: its getForce subtracts a normal force that acts
+    on p1 here)."""
+    scalars = {k: FRICTION_SCALARS[k] for k in ("count", "sticking", "slipping",
+                                                 "dissipated_energy")}
+    scalars["potential_energy"] = lambda v: (0.5 * (v.vec("normal") ** 2).sum(axis=1)
+                                             / young(v.prms))
+    return Fields(scalar=scalars, checked=friction_checked(normal_now),
+                  vector={"force": lambda v: v.esys(v.vec("shear_force") - v.vec("normal")),
+                          "normal_force": lambda v: v.esys(v.vec("normal"))},
+                  position=stored_position)
+
+
+def hertz_overlap_now(v):
+    """(dn, R, d, x1 - x2) of the pairs now (dn may be negative: apart)."""
+    d = v.d()
+    dist = norm(d)
+    r1, r2 = v.rad1(), v.rad2()
+    return v.rsum() - dist, 1.0 / (1.0 / r1 + 1.0 / r2), dist, d

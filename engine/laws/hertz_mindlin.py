@@ -11,7 +11,11 @@ While d < r1 + r2, with D = x1 - x2, d = |D|, n = D/d, dn = r1 + r2 - d, R = 1 /
     j_hertz_mindlin)
 Out of contact F_s is reset to zero, and every pair's F_s at each neighbour-list rebuild
 (ESyS's history-free pair storage, see hertzian_visco_elastic_friction.py). dt is the time step
-size. History per pair: F_s (3 values) and the slipping flag.
+size. History per pair: F_s (3 values) and the slipping flag, then for the field savers
+(fields.FRICTION_HISTORY) F_n on particle 1, the contact point, touching, and the energy
+dissipated while slipping, mu |F_n . (v2 - v1) dt| (ESyS's m_E_diss). Fields (ESyS
+CHertzMindlinInteraction): fields.hertz_friction_fields (count, sticking, slipping,
+dissipated_energy, potential_energy 0.5 |F_n|^2 / E; the checked ones; force, normal_force).
 Parameters (ESyS names): youngsModulus (force / length^2); poissonsRatio (-1 < nu < 0.5);
 dynamicMu, friction coefficient (dimensionless).
 """
@@ -23,7 +27,12 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_nonneg, check_poisson, check_positive
-from engine.laws.hertzian_visco_elastic_friction import HISTORY, RebuiltPairGroup
+from engine.laws.fields import first_contact_history, hertz_friction_fields, hertz_overlap_now
+from engine.laws.hertzian_visco_elastic_friction import (
+    HISTORY,
+    RebuiltPairGroup,
+    store_hertz_contact,
+)
 from engine.laws.pairwise import add_pair_force, coulomb_limit, separation
 from engine.laws.registry import law
 
@@ -37,7 +46,7 @@ def hertz_mindlin_forces(pos, vel, rad, pi, pj, e_mod, nu, mu, periodic_x, lx, d
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            for c in range(4):
+            for c in (0, 1, 2, 3, 4, 5, 6, 10, 11):     # all but the contact point
                 hist[q, c] = 0.0
             continue
         r_eff = 1.0 / (1.0 / rad[i] + 1.0 / rad[j])
@@ -55,9 +64,19 @@ def hertz_mindlin_forces(pos, vel, rad, pi, pj, e_mod, nu, mu, periodic_x, lx, d
         fsz = hist[q, 2] + kt * (sz - sn * nz)
         fsx, fsy, fsz = coulomb_limit(hist, q, fsx, fsy, fsz, mu * fn)
         add_pair_force(force, i, j, fn * nx + fsx, fn * ny + fsy, fn * nz + fsz)
+        store_hertz_contact(hist, q, fn * nx, fn * ny, fn * nz, True, pos, vel, i, j,
+                            rad[j] / rsum, dx, dy, dz, mu, dt)
 
 
-@law("pair", group=RebuiltPairGroup, history=HISTORY, count="touching")
+def _normal_now(v):
+    """|F_n| = 4/3 E sqrt(R) dn^1.5 from the current positions (ESyS's getAbsMuFN)."""
+    dn, r_eff, _, _ = hertz_overlap_now(v)
+    with np.errstate(invalid="ignore"):
+        return np.abs(4.0 / 3.0 * v.prms.youngsModulus * np.sqrt(r_eff) * dn ** 1.5)
+
+
+@law("pair", group=RebuiltPairGroup, history=HISTORY, count="touching",
+     fields=hertz_friction_fields(_normal_now, lambda prms: prms.youngsModulus))
 @dataclass(frozen=True)
 class HertzMindlinPrms:
     """ESyS HertzMindlinPrms(name, youngsModulus, poissonsRatio, dynamicMu); see the module
@@ -67,6 +86,8 @@ class HertzMindlinPrms:
     youngsModulus: float
     poissonsRatio: float
     dynamicMu: float
+
+    init_history = staticmethod(first_contact_history(HISTORY))
 
     def __post_init__(self):
         who = "HertzMindlinPrms"

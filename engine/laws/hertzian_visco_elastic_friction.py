@@ -15,7 +15,10 @@ Out of contact F_s is reset to zero, and so is every pair's F_s at each neighbou
 ESyS keeps this law in its history-free pair storage, which recreates all its interactions at
 each rebuild (measured: the shear force drops to one increment at the rebuild, in contact).
 dt is the time step size when the group is created, as
-ESyS's createInteractionGroup takes it. History per pair: F_s (3 values) and the slipping flag.
+ESyS's createInteractionGroup takes it. History per pair: F_s (3 values) and the slipping flag,
+then for the field savers (fields.FRICTION_HISTORY) F_n on particle 1, the contact point,
+touching, and the energy dissipated while slipping, mu |F_n . (v2 - v1) dt|. Fields (ESyS
+CHertzianViscoElasticFrictionInteraction): fields.hertz_friction_fields.
 Parameters (ESyS names): A, damping constant (time); E, Young's modulus (force / length^2);
 nu, Poisson's ratio (-1 < nu < 0.5); dynamicMu, friction coefficient; shearK, shear spring
 stiffness (force / length, not scaled by the radii).
@@ -28,6 +31,12 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_nonneg, check_poisson, check_positive
+from engine.laws.fields import (
+    FRICTION_HISTORY,
+    first_contact_history,
+    hertz_friction_fields,
+    hertz_overlap_now,
+)
 from engine.laws.hertzian_visco_elastic import visco_normal_force
 from engine.laws.pairwise import add_pair_force, coulomb_limit, separation
 from engine.laws.registry import law
@@ -43,7 +52,7 @@ def hertzian_visco_elastic_friction_forces(pos, vel, rad, pi, pj, coef, a, mu, k
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            for c in range(4):
+            for c in (0, 1, 2, 3, 4, 5, 6, 10, 11):     # all but the contact point
                 hist[q, c] = 0.0
             continue
         d = np.sqrt(d2)
@@ -59,12 +68,49 @@ def hertzian_visco_elastic_friction_forces(pos, vel, rad, pi, pj, coef, a, mu, k
         fsx, fsy, fsz = coulomb_limit(hist, q, fsx, fsy, fsz, mu * fn)
         f = fn / d
         add_pair_force(force, i, j, f * dx + fsx, f * dy + fsy, f * dz + fsz)
+        store_hertz_contact(hist, q, f * dx, f * dy, f * dz, fn > 0.0, pos, vel, i, j,
+                            rad[j] / rsum, dx, dy, dz, mu, dt)
 
 
-HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping")
+HISTORY = FRICTION_HISTORY
 
 
-@law("pair", group=RebuiltPairGroup, history=HISTORY, count="touching")
+def _normal_now(v):
+    """max(F_n, 0) from the current positions and velocities (ESyS's getAbsMuFN)."""
+    prms = v.prms
+    dn, r_eff, dist, d = hertz_overlap_now(v)
+    rate = -((d / dist[:, None]) * (v.p.vel[v.s1] - v.p.vel[v.s2])).sum(axis=1)
+    with np.errstate(invalid="ignore"):
+        f = (2.0 * prms.E * np.sqrt(r_eff) / (3.0 * (1.0 - prms.nu * prms.nu))
+             * (dn ** 1.5 + prms.A * np.sqrt(dn) * rate))
+    return np.maximum(f, 0.0)
+
+
+@njit(cache=True, error_model="numpy")
+def store_hertz_contact(hist, q, fx, fy, fz, pushing, pos, vel, i, j, a, dx, dy, dz, mu, dt):
+    """The field-saver columns of FRICTION_HISTORY of a pair in contact (the Hertz friction
+    laws): F_n on i (exact zeros when it does not push, as ESyS), the contact point, touching,
+    and while slipping the dissipated energy mu |F_n . (v_j - v_i) dt| (ESyS's m_E_diss)."""
+    if not pushing:
+        fx = 0.0
+        fy = 0.0
+        fz = 0.0
+    hist[q, 4] = fx
+    hist[q, 5] = fy
+    hist[q, 6] = fz
+    hist[q, 7] = pos[j, 0] + a * dx
+    hist[q, 8] = pos[j, 1] + a * dy
+    hist[q, 9] = pos[j, 2] + a * dz
+    hist[q, 10] = 1.0
+    hist[q, 11] = 0.0
+    if hist[q, 3] > 0.0:
+        hist[q, 11] = mu * abs(fx * (vel[j, 0] * dt - vel[i, 0] * dt)
+                               + fy * (vel[j, 1] * dt - vel[i, 1] * dt)
+                               + fz * (vel[j, 2] * dt - vel[i, 2] * dt))
+
+
+@law("pair", group=RebuiltPairGroup, history=HISTORY, count="touching",
+     fields=hertz_friction_fields(_normal_now))
 @dataclass(frozen=True)
 class HertzianViscoElasticFrictionPrms:
     """ESyS HertzianViscoElasticFrictionPrms(name, A, E, nu, dynamicMu, shearK); see the module
@@ -76,6 +122,8 @@ class HertzianViscoElasticFrictionPrms:
     nu: float
     dynamicMu: float
     shearK: float
+
+    init_history = staticmethod(first_contact_history(HISTORY))
 
     def __post_init__(self):
         who = "HertzianViscoElasticFrictionPrms"

@@ -48,13 +48,13 @@ from engine.laws.base import (
     check_positive,
 )
 from engine.laws.fields import (
+    FRICTION_HISTORY,
     FRICTION_SCALARS,
     Fields,
     first_contact_history,
     norm,
     stored_position,
     touching_now,
-    xyz,
 )
 from engine.laws.nrot_elastic import store_contact
 from engine.laws.pairwise import add_pair_force, separation
@@ -152,8 +152,7 @@ def _scaling(scaling: bool, mean_r: bool, ctx: Context) -> tuple[int, float]:
 
 #: per-pair history of both frictional laws: the shear spring force and the slipping flag, then
 #: what the field savers read (module docstring)
-ROT_FRICTION_HISTORY = (xyz("shear_force") + ("slipping",) + xyz("normal") + xyz("cpos")
-                        + ("touching", "e_diss"))
+ROT_FRICTION_HISTORY = FRICTION_HISTORY
 
 
 def _slip_distance(v):
