@@ -53,10 +53,11 @@ def test_hertzian_law_holds_a_heap(law):
     if "Visco" in law:              # the visco-elastic laws dissipate (the spins stay: no torque)
         assert ekin[-1] < 0.25 * ekin.max()
     if law_of(g.prms).history:
-        # touching pairs carry a shear force within the Coulomb limit; pairs apart carry none
+        # touching pairs carry a (shear) force within the Coulomb limit; pairs apart carry none
         fs = np.linalg.norm(g.history[:, :3], axis=1)
         assert fs[overlap > 0].max() > 0
-        assert np.all(g.history[overlap < -1e-3] == 0)     # (one step of motion aside)
+        # (one step of motion aside; the contact point columns stay, as in ESyS)
+        assert np.all(g.history[overlap < -1e-3][:, :3] == 0)
 
 
 def test_hertzian_parameters_are_checked():
