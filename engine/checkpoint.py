@@ -42,6 +42,23 @@ class CheckpointError(ValueError):
     """A checkpoint file that cannot be loaded; the message names the file and the problem."""
 
 
+def _check_widths(path, grp) -> None:
+    """A group's per-pair history / per-bond state must have the columns its law has now (a
+    checkpoint of an engine whose law kept fewer cannot continue)."""
+    from engine.laws import law_of
+    prms = prms_of(grp)
+    if isinstance(getattr(grp, "history", None), np.ndarray):
+        want, have, what = law_of(prms).history_width, grp.history.shape[1], "per-pair history"
+    elif isinstance(getattr(grp, "state", None), np.ndarray) and hasattr(prms, "state_width"):
+        want, have, what = prms.state_width, grp.state.shape[1], "per-bond state"
+    else:
+        return
+    if have != want:
+        raise CheckpointError(f"{path}: group {grp.name!r} ({type(prms).__name__}) has a {what} "
+                              f"of {have} columns, this engine's has {want} (the checkpoint was "
+                              f"written by another engine version)")
+
+
 def _prms_json(prms) -> str:
     return json.dumps({"class": type(prms).__name__, "fields": dataclasses.asdict(prms)})
 
@@ -262,6 +279,7 @@ def _load(f, path, scenario):
             setattr(grp, a, to_slots(v) if a in slot_fields else np.ascontiguousarray(v))
         for a, v in json.loads(g.attrs.get("scalars", "{}")).items():
             setattr(grp, a, v)
+        _check_widths(path, grp)
     nb = sim.neighbours
     nb.pair_i = to_slots(f["neighbours/pair_id1"][()])
     nb.pair_j = to_slots(f["neighbours/pair_id2"][()])

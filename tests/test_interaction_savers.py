@@ -180,3 +180,26 @@ def test_every_declared_field_is_vectorised_over_a_group():
                 rec = make_quantity({"kind": "interaction_raw", "group": g, "field": f,
                                      "value": kind})(eng)
                 assert rec["id1"].shape[0] == rec["value"].shape[0] <= 1
+
+
+def test_a_checkpoint_with_a_narrower_history_fails_in_one_line(tmp_path):
+    """Checkpoints of an engine whose friction law kept only F_s (3 columns) cannot continue."""
+    import h5py
+
+    from engine.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+    _, sim = _model()
+    eng = sim._engine()
+    eng.start()
+    eng.step_once()
+    path = tmp_path / "ck.h5"
+    save_checkpoint(eng, path)
+    with h5py.File(path, "r+") as f:
+        for k in f["groups"]:
+            g = f["groups"][k]
+            if "history" in g and '"fr"' in g.attrs["prms"]:
+                old = g["history"][()][:, :3]
+                del g["history"]
+                g.create_dataset("history", data=old)
+    with pytest.raises(CheckpointError, match="per-pair history of 3 columns") as e:
+        load_checkpoint(path)
+    assert "\n" not in str(e.value)
