@@ -134,8 +134,30 @@ def _check_int(who: str, name: str, v) -> int:
     return int(v)
 
 
+class _Getters:
+    """ESyS's getters of a field saver record."""
+
+    def getFieldName(self):
+        return self.fieldName
+
+    def getFileName(self):
+        return self.fileName
+
+    def getFileFormat(self):
+        return self.fileFormat
+
+    def getBeginTimeStep(self):
+        return self.beginTimeStep
+
+    def getEndTimeStep(self):
+        return self.endTimeStep
+
+    def getTimeStepIncr(self):
+        return self.timeStepIncr
+
+
 @dataclass(frozen=True)
-class _SaverPrms:
+class _SaverPrms(_Getters):
     fieldName: str
     fileName: str
     fileFormat: str
@@ -257,12 +279,13 @@ class ParticleVectorFieldSaverPrms(_SaverPrms):
 
 
 @dataclass(frozen=True)
-class TaggedParticleScalarFieldSaverPrms(_SaverPrms):
+class TaggedParticleScalarFieldSaverPrms(ParticleScalarFieldSaverPrms):
     """ESyS TaggedParticleScalarFieldSaverPrms(fieldName, fileName, fileFormat, beginTimeStep,
-    endTimeStep, timeStepIncr, tag, mask): the particles with (tag & mask) == (t & mask)."""
+    endTimeStep, timeStepIncr, tag, mask): the particles with (tag & mask) == (t & mask)
+    (a ParticleScalarFieldSaverPrms, as in ESyS)."""
 
-    tag: int = 0
-    mask: int = -1
+    tag: int
+    mask: int
 
     def make_saver(self, sim) -> Saver:
         _check_field(self, sim, False)
@@ -270,12 +293,12 @@ class TaggedParticleScalarFieldSaverPrms(_SaverPrms):
 
 
 @dataclass(frozen=True)
-class TaggedParticleVectorFieldSaverPrms(_SaverPrms):
+class TaggedParticleVectorFieldSaverPrms(ParticleVectorFieldSaverPrms):
     """ESyS TaggedParticleVectorFieldSaverPrms(fieldName, fileName, fileFormat, beginTimeStep,
-    endTimeStep, timeStepIncr, tag, mask)."""
+    endTimeStep, timeStepIncr, tag, mask) (a ParticleVectorFieldSaverPrms, as in ESyS)."""
 
-    tag: int = 0
-    mask: int = -1
+    tag: int
+    mask: int
 
     def make_saver(self, sim, trigger=None) -> Saver:
         _check_field(self, sim, True)
@@ -314,6 +337,9 @@ class _TriggeredSink:
     """TriggeredVectorParticleFieldMaster: a ring buffer of frames and the on/off/tail states."""
 
     def __init__(self, trig: MaxTriggerPrms, base: str, fmt: str, field: str):
+        if _root():
+            print(f"MaxTrigger ( {formats.num(trig.on_value)},{formats.num(trig.off_value)})",
+                  flush=True)
         self.trig = trig
         self.base = base
         self.fmt = fmt
@@ -347,7 +373,7 @@ class _TriggeredSink:
                 sink = self.sinks[self.name] = TextSink(self.name, lambda t: t)
             v = frame.values
             if fmt == "SUM":
-                text = formats.line(v.sum(axis=0) if v.shape[0] else np.zeros(3))
+                text = formats.line(fields.sequential_sum(v) if v.shape[0] else np.zeros(3))
             elif fmt == "MAX":
                 text = formats.line(fields.reduce_max(v))
             else:
@@ -395,7 +421,7 @@ class _TriggeredSink:
 
 # ---------------------------------------------------------------------------- triangles
 @dataclass(frozen=True)
-class _TriangleSaverPrms:
+class _TriangleSaverPrms(_Getters):
     meshName: str
     fieldName: str
     fileName: str
@@ -409,6 +435,9 @@ class _TriangleSaverPrms:
     _format = _SaverPrms._format
 
     _vector = False
+
+    def getMeshName(self):
+        return self.meshName
 
     def make_saver(self, sim) -> Saver:
         who = type(self).__name__
@@ -446,7 +475,10 @@ class TriangleVectorFieldSaverPrms(_TriangleSaverPrms):
 
 # ---------------------------------------------------------------------------- interactions, walls
 @dataclass(frozen=True)
-class _InteractionSaverPrms:
+class _InteractionSaverPrms(_Getters):
+    """An interaction field saver record; ESyS's getters (no getTag / getMask on the tagged
+    one, as in ESyS)."""
+
     interactionName: str
     fieldName: str
     fileName: str
@@ -462,6 +494,9 @@ class _InteractionSaverPrms:
     _kind = "scalar"                  # "scalar", "checked" or "vector" (engine.savers)
     _formats = ("SUM", "RAW", "RAW2", "RAW_WITH_ID", "RAW_WITH_POS_ID", "DX")
     _tagged_formats = ()              # formats whose values respect the tag (Tagged savers)
+
+    def getInteractionName(self):
+        return self.interactionName
 
     def _tag(self):
         return None
@@ -567,7 +602,7 @@ INTERACTION_SAVER_PRMS = (InteractionScalarFieldSaverPrms, CheckedInteractionSca
 
 
 @dataclass(frozen=True)
-class WallVectorFieldSaverPrms:
+class WallVectorFieldSaverPrms(_Getters):
     """ESyS WallVectorFieldSaverPrms(wallName (a name or a list), fieldName, fileName,
     fileFormat, beginTimeStep, endTimeStep, timeStepIncr): Position or Force, RAW_SERIES
     (each wall's three components with %.10e, then two blanks)."""

@@ -538,6 +538,8 @@ class WallFieldSaverPrms(FieldSaverPrms):
 for _cls in (ParticleScalarFieldSaverPrms, ParticleVectorFieldSaverPrms,
              TaggedParticleScalarFieldSaverPrms, TaggedParticleVectorFieldSaverPrms):
     ParticleFieldSaverPrms.register(_cls)
+FieldSaverPrms.register(TriangleScalarFieldSaverPrms)
+FieldSaverPrms.register(TriangleVectorFieldSaverPrms)
 for _cls in INTERACTION_SAVER_PRMS:
     InteractionFieldSaverPrms.register(_cls)
 WallFieldSaverPrms.register(WallVectorFieldSaverPrms)
