@@ -188,6 +188,21 @@ def field_names(group, kind: str) -> list[str]:
     return ["count", "potential_energy"] if group.category == "bond" else ["count"]
 
 
+def interaction_field_table() -> dict[str, dict[str, list[str]]]:
+    """{ESyS law name: {"scalar" / "checked" / "vector": field names}} of every registered law
+    that has interaction fields (for catalogues and one-line errors of the jobs layer)."""
+    from engine.laws import LAWS
+    out = {}
+    for name, rec in LAWS.items():
+        if rec.fields is not None:
+            out[name] = {k: list(rec.fields.table(k)) for k in ("scalar", "checked", "vector")}
+        elif rec.count is not None:
+            out[name] = {"scalar": ["count"] + (["potential_energy"]
+                                                if rec.category == "bond" else []),
+                         "checked": [], "vector": []}
+    return out
+
+
 def check_field(group, kind: str, field: str) -> None:
     """ValueError (one line) unless ``group`` has the field."""
     if field not in field_names(group, kind):
