@@ -33,8 +33,12 @@ BONDED = {"bonds", "bb"}
 FAST = {"rotelastic2d", "friction2d", "bond3d", "hertz3d"}
 
 
-def esys_files(case: str) -> dict[str, str]:
-    text = gzip.decompress((HERE / "data" / "esys_isavers" / case /
+MPI_CASES = sorted(p.parent.name for p in
+                   (HERE / "data" / "esys_isavers_mpi").glob("*/script.py"))
+
+
+def esys_files(case: str, where: str = "esys_isavers") -> dict[str, str]:
+    text = gzip.decompress((HERE / "data" / where / case /
                             "esys_files.txt.gz").read_bytes()).decode()
     out = {}
     for chunk in text.split("=== ")[1:]:
@@ -72,6 +76,25 @@ def test_interaction_savers_match_esys(case, tmp_path):
     assert got == set(want), (sorted(got - set(want))[:5], sorted(set(want) - got)[:5])
     bad = [n for n, body in sorted(want.items())
            if not _same(n, (tmp_path / n).read_text(), body)]
+    assert not bad, f"{len(bad)} of {len(want)} files differ from ESyS's, e.g. {bad[:5]}"
+
+
+@pytest.mark.mpi
+@pytest.mark.slow
+@pytest.mark.parametrize("case", MPI_CASES)
+def test_interaction_savers_on_two_ranks_match_esys_on_two_workers(case, tmp_path):
+    """tests/data/esys_isavers_mpi: the script on two workers; ESyS's files gathered from its
+    two workers, ours from two ranks (measured: byte for byte, in the same order)."""
+    script = HERE / "data" / "esys_isavers_mpi" / case / "script.py"
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
+    env["PYTHONPATH"] = os.pathsep.join([str(HERE.parent)] + sys.path)
+    code = "import sys; from dembatch.cli import main; sys.argv[0] = 'dembatch'; main()"
+    r = subprocess.run([mpiexec(), "-n", "2", sys.executable, "-c", code, "esys", str(script)],
+                       cwd=tmp_path, capture_output=True, text=True, timeout=600, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    want = esys_files(case, "esys_isavers_mpi")
+    bad = [n for n, body in sorted(want.items())
+           if not (tmp_path / n).exists() or not _same(n, (tmp_path / n).read_text(), body)]
     assert not bad, f"{len(bad)} of {len(want)} files differ from ESyS's, e.g. {bad[:5]}"
 
 
