@@ -29,8 +29,6 @@ HERE = Path(__file__).parent
 CASES = sorted(p.parent.name for p in (HERE / "data" / "esys_isavers").glob("*/script.py"))
 #: interaction groups of the cases that are bonded (their files keep ESyS's order)
 BONDED = {"bonds", "bb"}
-#: cases quick enough for the fast subset
-FAST = {"rotelastic2d", "friction2d", "bond3d", "hertz3d"}
 
 
 MPI_CASES = sorted(p.parent.name for p in
@@ -67,8 +65,7 @@ def _same(name: str, ours: str, theirs: str) -> bool:
     return a[:head] == b[:head] and sorted(a[head:]) == sorted(b[head:])
 
 
-@pytest.mark.parametrize("case", [pytest.param(c, marks=() if c in FAST else pytest.mark.slow)
-                                  for c in CASES])
+@pytest.mark.parametrize("case", CASES)      # all six together: ~3 s
 def test_interaction_savers_match_esys(case, tmp_path):
     run_esys_script(HERE / "data" / "esys_isavers" / case / "script.py", tmp_path)
     want = esys_files(case)
