@@ -27,6 +27,19 @@ bond, the first particle of its connection (the group's s1). Laws store ESyS's v
 computes them with the group's first slot (pi of a pair group, s1 of a bond group) as p1 (e.g.
 the elastic m_force = D k (d - r0)/d with D = x1 - x2, the force on p2); ``v.esys(x)`` negates
 them where that slot is ESyS's p2 (``flip``). Storing them that way keeps ESyS's signed zeros.
+
+Which interactions a group lists, and what a new one holds, follow ESyS's interaction storages
+(measured with the recorded cases tests/data/esys_isavers/):
+  ParallelInteractionStorage_NE (elastic and Hertz laws): every interaction is recreated at a
+      neighbour rebuild, so the values stored since (an elastic force kept while apart) go back
+      to zero then: ``group=engine.pairs.RebuiltPairGroup``.
+  ParallelInteractionStorage_ED (NRotFriction, RotFriction/FrictionPrms): at a rebuild only
+      the persistent pairs (touching now) keep their state: the record's ``persistent(sim, pi,
+      pj) -> mask`` (``touching_now``); the others start again.
+  A new interaction holds what ESyS's constructor sets: the record's ``init_history(sim, pi,
+      pj) -> rows`` (``first_contact_history``: the frictional laws' contact point), else zeros.
+  Before the run an unbonded group is empty at the step-0 saves unless the first
+      createExclusion updated it (engine/savers.py, engine/compat/lsm.py).
 """
 from __future__ import annotations
 
