@@ -22,9 +22,25 @@ evaluate a quantity (they are collective); the values are the same on every rank
   {"kind": "triangle_scalar" | "triangle_vector", "mesh": name, "field": f}
         per triangle of a mesh in triangle-id order: "pressure" (1 float each), "force"
         (3 floats each); see engine/fields.py for ESyS's pressure formula.
-  {"kind": "interaction_scalar", "group": name, "field": f}
-        count (bonds in a bond group; interactions in an elastic group, touching pairs in a
-        frictional one), potential_energy (bond groups: the law's)
+  {"kind": "interaction_scalar", "group": name, "field": f, "tag": [t, m]}
+        the sum (ESyS SUM) of a scalar field of the group's law over its interactions, each
+        once over the ranks [with "tag": those with a particle whose tag & m == t & m, as
+        ESyS's hasTag]. The fields are those the law declares (engine/laws/fields.py,
+        ``@law(..., fields=...)``) with ESyS's names (count, potential_energy, strain,
+        breaking_criterion, sticking, slipping, force_deficit, dissipated_energy,
+        e_pot_normal, ...); a law without declared fields has "count" (as its registry
+        ``count`` says) and, for bond laws, "potential_energy".
+  {"kind": "interaction_checked", "group", "field", "tag"}
+        the sum of a checked scalar field (ESyS CheckedInteractionScalarFieldSaverPrms) over
+        the interactions where it is valid (f_fric, f_normal, v_slip, ...)
+  {"kind": "interaction_vector", "group", "field"}
+        the sum of a vector field (force, normal_force, ...): 3 floats
+  {"kind": "interaction_raw", "group", "field", "value": "scalar" | "checked" | "vector",
+   "tag"}
+        one record per interaction (quantity_width None): a dict of arrays id1, id2 (ESyS's
+        first and second particle), pos1, rad1, pos2, rad2, ipos (the interaction's position,
+        ESyS getPos), value ((n,) or (n, 3)); every rank's interactions in rank order, on
+        every rank
   {"kind": "wall_vector", "walls": [names], "field": "Position" | "Force"}
         the origin or the force on the particles, 3 floats per wall
   {"kind": "discharge", "y": level}
@@ -44,6 +60,7 @@ from numba import njit
 
 from engine import fields
 from engine.laws import law_of
+from engine.laws.fields import InteractionView
 from engine.neighbours import min_image_rows
 from engine.pairs import prms_of
 
@@ -152,6 +169,119 @@ INTERACTION_SCALARS = {
 }
 
 
+INTERACTION_KINDS = {"interaction_scalar": "scalar", "interaction_checked": "checked",
+                     "interaction_vector": "vector"}
+
+
+def law_fields(group):
+    """The Fields the law of ``group`` declares (engine/laws/fields.py), or None."""
+    return law_of(prms_of(group)).fields
+
+
+def field_names(group, kind: str) -> list[str]:
+    """The names of the fields of ``kind`` ("scalar", "checked", "vector") of a group."""
+    fields = law_fields(group)
+    if fields is not None:
+        return list(fields.table(kind))
+    if kind != "scalar" or law_of(prms_of(group)).count is None:
+        return []
+    return ["count", "potential_energy"] if group.category == "bond" else ["count"]
+
+
+def interaction_field_table() -> dict[str, dict[str, list[str]]]:
+    """{ESyS law name: {"scalar" / "checked" / "vector": field names}} of every registered law
+    that has interaction fields (for catalogues and one-line errors of the jobs layer)."""
+    from engine.laws import LAWS
+    out = {}
+    for name, rec in LAWS.items():
+        if rec.fields is not None:
+            out[name] = {k: list(rec.fields.table(k)) for k in ("scalar", "checked", "vector")}
+        elif rec.count is not None:
+            out[name] = {"scalar": ["count"] + (["potential_energy"]
+                                                if rec.category == "bond" else []),
+                         "checked": [], "vector": []}
+    return out
+
+
+def check_field(group, kind: str, field: str) -> None:
+    """ValueError (one line) unless ``group`` has the field."""
+    if field not in field_names(group, kind):
+        names = field_names(group, kind)
+        what = {"scalar": "scalar", "checked": "checked scalar", "vector": "vector"}[kind]
+        raise ValueError(f"interaction group {group.name!r} ({type(prms_of(group)).__name__}) "
+                         f"has no {what} field {field!r}; its {what} fields: "
+                         f"{', '.join(names) or 'none'}")
+
+
+def _view(sim, group, tag=None) -> InteractionView:
+    """The interactions of ``group`` counted on this rank (all of them on one process),
+    optionally only those with a particle whose tag fits (ESyS hasTag)."""
+    s1, s2 = (group.s1, group.s2) if group.category == "bond" else (group.pi, group.pj)
+    rows = np.arange(s1.shape[0])[sim.counted_here(s1, s2)]
+    if (group.category == "pair" and sim.step == 0
+            and not getattr(group, "esys_listed_before_start", False)):
+        # ESyS saves step 0 before its first neighbour search: an unbonded group has no
+        # interactions yet unless createExclusion updated it (measured, tests/data/
+        # esys_isavers/friction2d, rot3d)
+        rows = rows[:0]
+    if tag is not None:
+        t, m = int(tag[0]), int(tag[1])
+        tags = sim.particles.tag
+        rows = rows[((tags[s1[rows]] & m) == (t & m)) | ((tags[s2[rows]] & m) == (t & m))]
+    return InteractionView(sim, group, rows)
+
+
+def interaction_values(sim, group, kind: str, field: str, tag=None):
+    """(view, values) of a declared field over the interactions counted here: values (n,),
+    (n, 3), or for "checked" the values where valid (and the view cut to those)."""
+    check_field(group, kind, field)
+    v = _view(sim, group, tag)
+    fn = law_fields(group).table(kind)[field]
+    if kind != "checked":
+        return v, np.asarray(fn(v), float)
+    valid, values = fn(v)
+    valid = np.asarray(valid, np.bool_)
+    return InteractionView(sim, group, v.rows[valid]), np.asarray(values, float)[valid]
+
+
+def _sequential_sum(values: np.ndarray):
+    """The sum in order, one addition after another, from 0 (as ESyS sums a field: so a sum of
+    negative zeros is +0)."""
+    if values.shape[0] == 0:
+        return np.zeros(values.shape[1:]) if values.ndim > 1 else 0.0
+    return 0.0 + np.cumsum(values, axis=0)[-1]
+
+
+def interaction_sum(sim, group, kind: str, field: str, tag=None):
+    """ESyS's SUM of an interaction field: float (scalar, checked) or (3,) (vector)."""
+    if law_fields(group) is None and kind == "scalar":
+        check_field(group, kind, field)
+        return INTERACTION_SCALARS[field](sim, group)
+    _, values = interaction_values(sim, group, kind, field, tag)
+    total = sim.reduce_sum(np.asarray(_sequential_sum(values), float))
+    return float(total) if kind != "vector" else np.asarray(total, float)
+
+
+def interaction_records(sim, group, kind: str, field: str, tag=None) -> dict:
+    """Every interaction's ids, positions, radii, position and value (the "interaction_raw"
+    spec), gathered over the ranks in rank order (each interaction once)."""
+    if law_fields(group) is None:
+        raise ValueError(f"interaction group {group.name!r} ({type(prms_of(group)).__name__}) "
+                         f"declares no per-interaction fields (only SUM of "
+                         f"{', '.join(field_names(group, kind)) or 'nothing'})")
+    v, values = interaction_values(sim, group, kind, field, tag)
+    p = sim.particles
+    pos_fn = law_fields(group).position
+    rec = {"id1": p.id[v.s1].astype(np.int64), "id2": p.id[v.s2].astype(np.int64),
+           "pos1": v.pos1(), "rad1": v.rad1(), "pos2": v.pos2(), "rad2": v.rad2(),
+           "ipos": np.asarray(pos_fn(v), float) if pos_fn is not None else v.pos1(),
+           "value": values}
+    if sim.n_ranks > 1:
+        parts = sim.comm.allgather(rec)
+        rec = {k: np.concatenate([q[k] for q in parts]) for k in rec}
+    return rec
+
+
 def wall_vector(sim, walls: list[str], field: str) -> np.ndarray:
     if field not in ("Position", "Force"):
         raise ValueError(f"wall field must be Position or Force, got {field!r}")
@@ -197,12 +327,15 @@ def make_quantity(spec: dict):
             raise ValueError(f"{kind} field must be one of {', '.join(valid)}, got {field!r}")
         mesh = spec["mesh"]
         return lambda sim: fields.triangle_field(sim, mesh, field)[1].ravel()
-    if kind == "interaction_scalar":
-        if field not in INTERACTION_SCALARS:
-            raise ValueError(f"interaction scalar field must be one of "
-                             f"{', '.join(INTERACTION_SCALARS)}, got {field!r}")
-        fn, name = INTERACTION_SCALARS[field], spec["group"]
-        return lambda sim: fn(sim, sim.group(name))
+    if kind in INTERACTION_KINDS:
+        what, name, tag = INTERACTION_KINDS[kind], spec["group"], spec.get("tag")
+        return lambda sim: interaction_sum(sim, sim.group(name), what, field, tag)
+    if kind == "interaction_raw":
+        what, name, tag = spec.get("value", "scalar"), spec["group"], spec.get("tag")
+        if what not in ("scalar", "checked", "vector"):
+            raise ValueError(f"interaction_raw value must be scalar, checked or vector, "
+                             f"got {what!r}")
+        return lambda sim: interaction_records(sim, sim.group(name), what, field, tag)
     if kind == "wall_vector":
         walls = list(spec["walls"])
         return lambda sim: wall_vector(sim, walls, field)
@@ -210,7 +343,8 @@ def make_quantity(spec: dict):
         level = float(spec["y"])
         return lambda sim: discharge(sim, level)
     raise ValueError(f"unknown saver kind {kind!r} (kinds: particle_scalar, particle_vector, "
-                     f"triangle_scalar, triangle_vector, interaction_scalar, wall_vector, "
+                     f"triangle_scalar, triangle_vector, interaction_scalar, "
+                     f"interaction_checked, interaction_vector, interaction_raw, wall_vector, "
                      f"discharge)")
 
 
@@ -222,12 +356,16 @@ def discharge(sim, level: float) -> np.ndarray:
     return np.array([local[0] + sim.n_removed, local[1] + sim.removed_mass])
 
 
-def quantity_width(sim, spec: dict) -> int:
+def quantity_width(sim, spec: dict) -> int | None:
     """How many floats the quantity of ``spec`` returns now (collective on ranks for
-    per-particle fields)."""
+    per-particle fields); None for "interaction_raw" (a record per interaction)."""
     kind = spec["kind"]
     if kind == "wall_vector":
         return 3 * len(spec["walls"])
+    if kind == "interaction_vector":
+        return 3
+    if kind == "interaction_raw":
+        return None
     if kind in ("particle_scalar", "particle_vector"):
         k = 3 if kind == "particle_vector" else 1
         if spec.get("reduce", "sum") != "none":

@@ -15,19 +15,11 @@ the util object in ESyS (geometry re-exports util); it is listed under esys.lsm.
 """
 from __future__ import annotations
 
-#: interaction-group parameter classes and field savers of the next issue
-NEXT = "not yet implemented (next issue: interaction groups / field savers)"
-
 _PARTICLE_TYPE = ("a particle type dembatch does not have (it implements NRotSphere, "
                   "RotSphere and RotThermalSphere)")
 
 UNSUPPORTED: dict[str, str] = {
     # ------------------------------------------------------------------ esys.lsm
-    **{f"esys.lsm.{n}": NEXT for n in (
-        # field savers and their trigger
-        "CheckedInteractionScalarFieldSaverPrms", "CheckedInteractionVectorFieldSaverPrms",
-        "InteractionVectorFieldSaverPrms", "TaggedInteractionScalarFieldSaverPrms",
-    )},
     "esys.lsm.RotSphereVi": _PARTICLE_TYPE,
     "esys.lsm.InstallInfo": ("describes an ESyS installation (install directories, povray and "
                              "vtk); dembatch is not one"),

@@ -47,10 +47,12 @@ from engine.laws.brittle_beam import (
     MAX_T,
     N_FORCE,
     SH_FORCE,
+    STATE,
     T_MOMENT,
     brittle_beam_broken,
     brittle_beam_forces,
 )
+from engine.laws.brittle_beam import FIELDS as BRITTLE_BEAM_FIELDS
 from engine.laws.registry import law
 
 
@@ -64,7 +66,7 @@ def rot_bond_energy(const, state):
     return e
 
 
-@law("bond", rotational_only=True, count="bonds")
+@law("bond", rotational_only=True, count="bonds", fields=BRITTLE_BEAM_FIELDS)
 @dataclass(frozen=True)
 class RotBondPrms:
     """ESyS RotBondPrms(name, normalK, shearK, torsionK, bendingK, normalBrkForce,
@@ -85,7 +87,8 @@ class RotBondPrms:
     meanR_scaling: bool = True
     truncated: float = 1.0
 
-    state_width = 4
+    state_columns = STATE          # the BrittleBeam kernel's (the same ESyS class)
+    state_width = len(STATE)
     esys_type = "RotBonded"        # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
