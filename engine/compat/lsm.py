@@ -1726,6 +1726,7 @@ _unsupported = {n: stub(f"esys.lsm.{n}") for n in in_section("esys.lsm")
 globals().update(_unsupported)
 globals().update(prms_classes())    # every registered law, by its ESyS name
 from engine.laws.bonded_trimesh import MeshGapBuildPrms, MeshTagBuildPrms  # noqa: E402
+
 globals().update({c.__name__: c for c in INTERACTION_SAVER_PRMS})
 
 UNSUPPORTED_NAMES = tuple(_unsupported)
