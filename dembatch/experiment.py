@@ -403,16 +403,17 @@ class _Loader:
         points, varied = self.points(scenario, overrides, sweep)
         run = self.run(self.table(data, "run"), points)
         analysis = self.analysis(self.table(data, "analysis"), scenario)
-        record = self.record(self.table(data, "record"), scenario)
+        record = self.record(self.table(data, "record"), scenario, points)
         return Experiment(name=name, directory=directory, scenario=scenario,
                           overrides=overrides, sweep=sweep, points=points, varied=varied,
                           run=run, description=description, analysis=analysis,
                           record=record)
 
     # -------------------------------------------------------------- what is recorded
-    def record(self, table: dict, scenario: str) -> list[dict]:
-        """The ``[record]`` table: one sub-table per series (engine/record.py)."""
-        from engine.record import check_record
+    def record(self, table: dict, scenario: str, points: list[dict]) -> list[dict]:
+        """The ``[record]`` table: one sub-table per series (engine/record.py), each checked
+        against the scenario's particle type and, for every point, the law of its group."""
+        from engine.record import check_record, check_target
         mod = SCENARIOS[scenario]
         out = []
         for name, entry in table.items():
@@ -434,6 +435,16 @@ class _Loader:
             if rec.group is not None and rec.group not in mod.GROUPS:
                 self.fail(f"{key}.group", f"scenario {scenario!r} has no interaction group "
                                           f"{rec.group!r} (groups: {', '.join(mod.GROUPS)})")
+            laws = {None}
+            if rec.group is not None:
+                slots = [s for s in getattr(mod, "LAWS", {}).values() if s.group == rec.group]
+                laws = {next((p[s.law_key] for s in slots if s.law_key in p),
+                             mod.GROUPS[rec.group]) for p in points}
+            for law in sorted(laws, key=str):
+                try:
+                    check_target(rec, mod.PARTICLE_TYPE, law)
+                except ValueError as exc:
+                    self.fail(key, str(exc))
             out.append(rec.as_dict())
         return out
 

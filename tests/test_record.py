@@ -40,6 +40,15 @@ group = "friction"
 [record.side_forces]
 field = "Force"
 walls = ["left_wall", "right_wall"]
+[record.slipping]
+field = "slipping"
+group = "friction"
+[record.fastest]
+field = "velocity"
+format = "MAX"
+[record.contact_force]
+field = "force"
+group = "friction"
 """
 
 
@@ -71,6 +80,14 @@ def _error(tmp_path, extra) -> str:
     ('[record.x]\nfield = "e_kin"\nevery = 0', "record.x: every must be an integer >= 1"),
     ('[record.x]\nfield = "e_kin"\nfomat = "SUM"', "record.x: unknown key 'fomat'"),
     ('[record]\nx = 3', "record.x: must be a table naming a field"),
+    ('[record.x]\nfield = "ang_velocity"', "'ang_velocity' is not a vector field of NRotSphere"),
+    ('[record.x]\nfield = "strain"\ngroup = "friction"',
+     "record.x: field 'strain' is not an interaction field of NRotFrictionPrms (its fields: "
+     "count, sticking"),
+    ('[record.x]\nfield = "count"\ngroup = "friction"\nformat = "MAX"',
+     "format must be one of SUM for interaction fields"),
+    ('[record.x]\nfield = "e_kin"\nmask = 3', "record.x: mask needs tag"),
+    ('[record.x]\nfield = "sigma_d"', "sigma_d"),
 ])
 def test_record_errors_are_one_line(tmp_path, extra, expected):
     assert expected in _error(tmp_path, extra)
@@ -142,7 +159,10 @@ def test_records_survive_kill9_and_resume_and_plot(tmp_path):
     r = cli("submit", str(exp), root=ref_root)
     assert r.returncode == 0, r.stdout + r.stderr
     ref = series(ref_root / "job1")
-    assert set(ref) == {"discharge", "ekin", "contacts", "side_forces"}
+    assert set(ref) == {"discharge", "ekin", "contacts", "side_forces", "slipping", "fastest",
+                        "contact_force"}
+    assert ref["fastest"][1].shape[1] == ref["contact_force"][1].shape[1] == 3
+    assert ref["slipping"][1].max() >= 0 and np.abs(ref["fastest"][1]).max() > 0
     assert list(ref["ekin"][0]) == list(range(0, steps + 1, 50))
     assert list(ref["contacts"][0]) == list(range(0, steps + 1, 100))
     assert ref["side_forces"][1].shape == (steps // 100 + 1, 6)
@@ -173,7 +193,7 @@ def test_records_survive_kill9_and_resume_and_plot(tmp_path):
     bad = cli("analyse", str(exp), "--plot", "ekin", "--against", "strain", root=root)
     assert bad.returncode == 2 and "has no strain" in bad.stderr
     bad = cli("analyse", str(exp), "--plot", "nothing", root=root)
-    assert bad.returncode == 2 and "series: contacts, discharge, ekin, side_forces" in bad.stderr
+    assert bad.returncode == 2 and "series: contact_force, contacts, discharge" in bad.stderr
 
 
 def test_resubmit_updates_record_of_pending_jobs_only(tmp_path):
@@ -185,4 +205,35 @@ def test_resubmit_updates_record_of_pending_jobs_only(tmp_path):
     assert "job1: [record] entries updated" in r.stdout, r.stdout + r.stderr
     import json
     spec = json.loads((root / "job1" / "spec.json").read_text())
-    assert [e["name"] for e in spec["record"]] == ["ekin", "contacts", "side_forces"]
+    assert [e["name"] for e in spec["record"]][:3] == ["ekin", "contacts", "side_forces"]
+
+
+def test_records_on_a_bonded_sample_add_up():
+    """On a small UCS sample: the BrittleBeam energy parts recorded separately sum to the
+    recorded potential_energy; a tagged MAX of |angular velocity| is the largest one."""
+    from engine.record import add_records
+    p = resolve("ucs", {"time.steps": 40, "sample.width": 4.0, "sample.height": 8.0,
+                        "sample.depth": 4.0, "packing.min_radius": 0.5,
+                        "packing.max_radius": 1.0, "walls.speed": 5.0, "walls.ramp_steps": 1})
+    sim = SCENARIOS["ucs"].build(p)
+    entries = [{"name": n, "field": n, "group": "pp_bonds"}
+               for n in ("potential_energy", "e_pot_normal", "e_pot_shear", "e_pot_twist",
+                         "e_pot_bend")]
+    entries += [{"name": "spin", "field": "ang_velocity", "format": "MAX", "tag": 0},
+                {"name": "bond_force", "field": "force", "group": "pp_bonds"}]
+    add_records(sim, entries, 40, 10)
+    rows = {}
+    for s in sim.savers:
+        s.sink = type("Rows", (), {"write": lambda self, step, v, n=s.name:
+                                   rows.setdefault(n, []).append(np.atleast_1d(v).copy())})()
+    sim.run(40)
+    total = np.array(rows["potential_energy"])[:, 0]
+    parts = sum(np.array(rows[n])[:, 0] for n in ("e_pot_normal", "e_pot_shear",
+                                                  "e_pot_twist", "e_pot_bend"))
+    assert total[-1] > 0 and np.allclose(total, parts, rtol=1e-12, atol=0)
+    w = sim.particles.angvel[sim.particles.tag == 0]
+    assert np.allclose(np.linalg.norm(rows["spin"][-1]), np.linalg.norm(w, axis=1).max())
+    assert len(rows["bond_force"][-1]) == 3
+    with pytest.raises(ValueError, match="record x: field 'slipping' is not an interaction "
+                                         "field of BrittleBeamPrms"):
+        add_records(sim, [{"name": "x", "field": "slipping", "group": "pp_bonds"}], 40, 10)

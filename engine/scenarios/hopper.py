@@ -60,10 +60,13 @@ LAWS = {"friction": LawSlot("friction", "pair", "NRotFrictionPrms", group="frict
 #: engine/snapshots.py): hopper_sweep (40000 steps): every 1000 steps, the discharge in 40 frames
 SNAPSHOTS = 40
 
-#: the walls and interaction groups build() makes (a [record] entry may name them)
+#: the particle type, walls and interaction groups (name: ESyS law) build() makes (a [record]
+#: entry may name them; LAWS may replace a group's law)
+PARTICLE_TYPE = "NRotSphere"
 WALLS = ("left_wall", "right_wall", "back_wall", "front_wall")
-GROUPS = ("left_wall_repell", "right_wall_repell", "back_wall_repell", "front_wall_repell",
-          "friction", "floorWall_repell", "gravity", "viscosity")
+GROUPS = {**{f"{w}_repell": "NRotElasticWallPrms" for w in WALLS},
+          "friction": "NRotFrictionPrms", "floorWall_repell": "NRotElasticTriMeshPrms",
+          "gravity": "GravityPrms", "viscosity": "LinDampingPrms"}
 
 SERIES = {"discharge": "number, mass of particles below the floor (removed ones included)"}
 

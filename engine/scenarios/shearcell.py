@@ -61,9 +61,12 @@ LAWS = {"friction": LawSlot("friction", "pair", "NRotFrictionPrms", group="pp_fr
 #: and shear phases
 SNAPSHOTS = 30
 
-#: the walls and interaction groups build() makes (a [record] entry may name them)
+#: the particle type, walls and interaction groups (name: ESyS law) build() makes (a [record]
+#: entry may name them; LAWS may replace a group's law)
+PARTICLE_TYPE = "NRotSphere"
 WALLS = ("bottom_wall", "top_wall")
-GROUPS = ("pp_friction", "bwall_bonds", "twall_bonds", "damping")
+GROUPS = {"pp_friction": "NRotFrictionPrms", "bwall_bonds": "NRotBondedWallPrms",
+          "twall_bonds": "NRotBondedWallPrms", "damping": "LinDampingPrms"}
 
 SERIES = {
     "wall_position": "bottom x y z, top x y z",

@@ -67,10 +67,13 @@ LAWS = {"bond": LawSlot("bond", "bond", "BrittleBeamPrms", group="pp_bonds", fix
 #: up to and past failure
 SNAPSHOTS = 40
 
-#: the walls and interaction groups build() makes (a [record] entry may name them)
+#: the particle type, walls and interaction groups (name: ESyS law) build() makes (a [record]
+#: entry may name them; LAWS may replace a group's law)
+PARTICLE_TYPE = "RotSphere"
 WALLS = ("bottom_wall", "top_wall")
-GROUPS = ("pp_bonds", "friction", "bottom_wall_repel", "top_wall_repel", "damping1",
-          "damping2")
+GROUPS = {"pp_bonds": "BrittleBeamPrms", "friction": "FrictionPrms",
+          "bottom_wall_repel": "NRotElasticWallPrms", "top_wall_repel": "NRotElasticWallPrms",
+          "damping1": "LinDampingPrms", "damping2": "RotDampingPrms"}
 
 #: series recorded (name: columns)
 SERIES = {
