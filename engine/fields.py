@@ -19,6 +19,13 @@ Particle scalar fields (NRotSphere and RotSphere unless marked)
 Particle vector fields
   displacement   x - x_initial           position, velocity, force (the step's force pass)
   ang_velocity   w                       (RotSphere)
+RotThermalSphere (ESyS CRotThermParticle's own table: no tag, v_abs, e_kin_linear, e_kin_rot)
+  scalars id, radius, temperature (T, sim.particles.temperature) and
+  e_kin          1/2 m v.v + 0.2 m r^2 w_t.w_t  (w_t: the integrator's angvel_t, engine/thermal.py)
+  vectors displacement, position, force, velocity, and
+  ang_velocity   w_t (ESyS getAngVelNR; zero at step 0 whatever setAngularVelocity gave)
+  anglevector    (r cos a, r sin a, 0) with cos a = w^2 - z^2, sin a = 2 w z of the orientation
+                 quaternion (w, x, y, z): ESyS's 2D rotation angle about z
 Triangle fields (a mesh of readMesh / createTriMesh)
   force          Triangle::getForce, the force on the triangle (engine.mesh.TriMesh)
   pressure       (F . n) / A with ESyS's A = 1/2 (e1 . e2), e1 = v1 - v0, e2 = v2 - v0: a DOT
@@ -55,6 +62,15 @@ MISSING_FIELDS = {n: "ESyS's particle stress needs every force's application poi
                      "dembatch's laws do not report"
                   for n in ("sigma_xx_2d", "sigma_xy_2d", "sigma_yy_2d", "sigma_d")}
 
+#: the thermal particle's fields (ESyS CRotThermParticle: the module docstring)
+THERMAL = "RotThermalSphere"
+SCALAR_FIELDS["temperature"] = ()
+VECTOR_FIELDS["anglevector"] = ()
+for _n in ("id", "radius", "e_kin", "temperature"):
+    SCALAR_FIELDS[_n] += (THERMAL,)
+for _n in ("displacement", "position", "force", "velocity", "ang_velocity", "anglevector"):
+    VECTOR_FIELDS[_n] += (THERMAL,)
+
 TRIANGLE_SCALAR_FIELDS = ("pressure",)
 TRIANGLE_VECTOR_FIELDS = ("force",)
 
@@ -63,10 +79,21 @@ _NEEDS = {"id": ("id",), "tag": ("tag",), "radius": ("rad",), "v_abs": ("vel",),
           "e_kin": ("mass", "vel", "inertia", "angvel"), "e_kin_linear": ("mass", "vel"),
           "e_kin_rot": ("inertia", "angvel"), "displacement": ("pos", "pos0"),
           "position": ("pos",), "force": ("force",), "velocity": ("vel",),
-          "ang_velocity": ("angvel",)}
+          "ang_velocity": ("angvel",), "temperature": ("temperature",),
+          "anglevector": ("quat", "rad")}
+#: what a thermal particle's fields read instead
+_THERMAL_NEEDS = {"e_kin": ("mass", "vel", "rad", "angvel_t"), "ang_velocity": ("angvel_t",)}
+
+
+def _needs(sim, field: str) -> tuple:
+    if sim.particle_type == THERMAL and field in _THERMAL_NEEDS:
+        return _THERMAL_NEEDS[field]
+    return _NEEDS[field]
 
 
 def particle_type(sim) -> str:
+    if sim.particle_type == THERMAL:
+        return THERMAL
     return "RotSphere" if sim.rotational else "NRotSphere"
 
 
@@ -99,6 +126,19 @@ def _values(field: str, a: dict, rotational: bool) -> np.ndarray:
         return 0.5 * a["mass"] * (a["vel"] ** 2).sum(axis=1)
     if field == "e_kin_rot":
         return 0.5 * a["inertia"] * (a["angvel"] ** 2).sum(axis=1)
+    if field == "temperature":
+        return a["temperature"].astype(np.float64)
+    if field == "anglevector":
+        w, z = a["quat"][:, 0], a["quat"][:, 3]
+        return np.stack([a["rad"] * (w * w - z * z), a["rad"] * (2.0 * w * z),
+                         np.zeros_like(w)], axis=1)
+    if field == "e_kin" and "angvel_t" in a:
+        # CRotParticleVi: (0.5 m)(v.v) + (0.2 m r^2)(w_t.w_t)
+        wt = a["angvel_t"]
+        return ((0.5 * a["mass"]) * (a["vel"] ** 2).sum(axis=1)
+                + (0.2 * a["mass"] * a["rad"] * a["rad"]) * (wt * wt).sum(axis=1))
+    if field == "ang_velocity" and "angvel_t" in a:
+        return a["angvel_t"].copy()
     if field == "e_kin":
         if rotational:
             return (0.5 * a["mass"] * (a["vel"] ** 2).sum(axis=1)
@@ -149,7 +189,7 @@ def particle_field(sim, field: str, tag=None, mask=None) -> ParticleField:
     """The field of the inner particles [with matching tags] in id order, on every rank
     (collective on ranks)."""
     _check(sim, field)
-    names = sorted({"id", "tag", "pos", "rad", *_NEEDS[field]})
+    names = sorted({"id", "tag", "pos", "rad", *_needs(sim, field)})
     whole, inner = sim.gather_particles(names)
     keep = inner & _selected(whole["tag"], tag, mask)
     order = np.argsort(whole["id"][keep], kind="stable")
@@ -174,7 +214,7 @@ def particle_sum(sim, field: str, tag=None, mask=None):
         return sequential_sum(particle_field(sim, field, tag, mask).values)
     p, n = sim.particles, sim.n_owned
     keep = sim.inner_mask()[:n] & _selected(p.tag[:n], tag, mask)
-    a = {f: getattr(p, f)[:n][keep] for f in _NEEDS[field]}
+    a = {f: getattr(p, f)[:n][keep] for f in _needs(sim, field)}
     local = _values(field, a, sim.rotational)
     return float(sim.reduce_sum(float(sequential_sum(local))))
 

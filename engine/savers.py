@@ -121,7 +121,9 @@ def kinetic_energy(sim, part: str = "total") -> float:
 
 
 PARTICLE_SCALARS = {
-    "e_kin": lambda sim: kinetic_energy(sim, "total"),
+    # a RotThermalSphere's e_kin is its own (engine/fields.py)
+    "e_kin": lambda sim: (fields.particle_sum(sim, "e_kin") if sim.particle_type == fields.THERMAL
+                          else kinetic_energy(sim, "total")),
     "e_kin_linear": lambda sim: kinetic_energy(sim, "linear"),
     "e_kin_rot": lambda sim: kinetic_energy(sim, "rot"),
 }
