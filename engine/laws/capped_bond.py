@@ -11,6 +11,9 @@ The bond breaks, at the start of a step and with the last step's distance, when
 d - r0 > breakDistance * r0 (as NRotBondPrms). Potential energy 0.5 |F|^2 / normalK (ESyS's,
 of the capped force).
 Works for NRotSpheres and RotSpheres alike (the force is central: no moments).
+State per bond as NRotShortBondPrms's (engine/laws/short_bond.py), with c = x2 + r2/r0 (x1 - x2).
+Fields (ESyS CCappedBondedInteraction's table): count, potential_energy 0.5 |F|^2 / normalK,
+strain (r0 - d)/r0, force (on particle 2); position c. No breaking_criterion, no checked fields.
 """
 from __future__ import annotations
 
@@ -23,10 +26,10 @@ from numba import njit
 from engine.laws.base import check_name, check_positive
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
-from engine.laws.short_bond import linear_bond_energy
+from engine.laws.short_bond import STATE, linear_bond_energy, linear_bond_fields, store_bond_state
 
 K, BREAK, CAP = 0, 1, 2      # constants columns
-DIST, FORCE = 0, 1           # state columns: last distance, |F|^2
+DIST, FORCE = 0, 1           # state columns (short_bond.STATE): last distance, |F|^2, ...
 
 
 @njit(cache=True, error_model="numpy")
@@ -42,12 +45,14 @@ def capped_bond_forces(pos, rad, s1, s2, const, state, periodic_x, lx, force):
             e = (e / abs(e)) * cap
         f = const[b, K] * e
         fx, fy, fz = dx * f, dy * f, dz * f          # ESyS: D (k e), D = x1 - x2
-        state[b, DIST] = d
-        state[b, FORCE] = fx * fx + fy * fy + fz * fz
+        store_bond_state(state, b, d, fx, fy, fz, pos, j, rad[j] / (rad[i] + rad[j]), dx, dy, dz)
         add_pair_force(force, i, j, -fx, -fy, -fz)   # pulls i towards j in tension
 
 
-@law("bond", count="bonds")
+FIELDS = linear_bond_fields(lambda v: v.const(K), lambda v: v.rsum())
+
+
+@law("bond", count="bonds", fields=FIELDS)
 @dataclass(frozen=True)
 class CappedNRotBondPrms:
     """ESyS CappedNRotBondPrms(name, normalK, breakDistance, maxForce, tag)."""
@@ -58,7 +63,8 @@ class CappedNRotBondPrms:
     maxForce: float
     tag: int
 
-    state_width = 2
+    state_columns = STATE
+    state_width = len(STATE)
     esys_type = "CappedBonded"     # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):
@@ -77,7 +83,7 @@ class CappedNRotBondPrms:
         return out
 
     def initial_state(self, pos1, pos2) -> np.ndarray:
-        st = np.zeros((pos1.shape[0], 2))
+        st = np.zeros((pos1.shape[0], len(STATE)))
         d = pos1 - pos2
         st[:, DIST] = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1] + d[:, 2] * d[:, 2])
         return st
