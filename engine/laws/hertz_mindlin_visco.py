@@ -21,6 +21,15 @@ there is no force. dt is the time step size (ESyS passes it to the group when it
 Parameters (ESyS names): youngsModulus E (force / length^2); poissonsRatio nu (-1 < nu < 0.5);
 dynamicMu, friction coefficient (dimensionless); restitution, coefficient of restitution
 (0 < e <= 1; 1: no damping). Masses are the particles' masses.
+History (for the field savers only; the force reads none of it): fields.FRICTION_HISTORY, as
+ESyS's CHertzMindlinViscoInteraction keeps them: F_s, slipping, the elastic F_n on particle 1
+(no damping in it), the contact point, touching, and while slipping the energy
+mu |F_n . (v2 - v1) dt|. ESyS recreates the interactions at each neighbour rebuild
+(ParallelInteractionStorage_NE), its constructor setting the contact point. Fields: those of
+HertzMindlinPrms (fields.hertz_friction_fields: potential_energy 0.5 |F_n|^2 / E, force
+F_s - F_n as 2.3.5 writes it, ...), but muF_n and max_fric_stress (from the current positions
+and velocities) subtract the normal damping, computed with the overlap of the last force
+computation (ESyS's m_dn, kept in a history column: kept while apart, as ESyS).
 """
 from __future__ import annotations
 
@@ -38,15 +47,25 @@ from engine.laws.base import (
     check_poisson,
     check_positive,
 )
-from engine.laws.pairwise import add_pair_force, separation
+from engine.laws.fields import first_contact_history, hertz_friction_fields, hertz_overlap_now
+from engine.laws.hertzian_visco_elastic_friction import (
+    HISTORY,
+    RebuiltPairGroup,
+    store_hertz_contact,
+)
+from engine.laws.pairwise import add_pair_force, coulomb_limit, separation
 from engine.laws.registry import law
 
 PI = 3.1415926  # ESyS's literal in this law's damping coefficient
+#: per-pair history: fields.FRICTION_HISTORY and ESyS's m_dn (the overlap of the last step in
+#: contact: kept while apart)
+VISCO_HISTORY = HISTORY + ("dn",)
+DN = len(HISTORY)
 
 
 @njit(cache=True, error_model="numpy")
 def hertz_mindlin_visco_forces(pos, vel, rad, mass, pi, pj, e_mod, nu, mu, ln_e, root,
-                               periodic_x, lx, dt, force):
+                               periodic_x, lx, dt, hist, force):
     # ln_e = ln(restitution), root = sqrt(ln_e^2 + PI^2); the products in ESyS's order
     for q in range(pi.shape[0]):
         i = pi[q]
@@ -54,10 +73,13 @@ def hertz_mindlin_visco_forces(pos, vel, rad, mass, pi, pj, e_mod, nu, mu, ln_e,
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
+            for c in (0, 1, 2, 3, 4, 5, 6, 10, 11):     # all but the contact point
+                hist[q, c] = 0.0
             continue
         r_eff = 1.0 / (1.0 / rad[i] + 1.0 / rad[j])
         d = np.sqrt(d2)
         dn = rsum - d
+        hist[q, DN] = dn
         nrm = np.sqrt(dx * dx + dy * dy + dz * dz)
         nx, ny, nz = dx / nrm, dy / nrm, dz / nrm
         fn = 4.0 / 3.0 * e_mod * np.sqrt(r_eff) * dn ** 1.5
@@ -85,17 +107,34 @@ def hertz_mindlin_visco_forces(pos, vel, rad, mass, pi, pj, e_mod, nu, mu, ln_e,
         fsx = kt * sx - ct * (vx - vnx)
         fsy = kt * sy - ct * (vy - vny)
         fsz = kt * sz - ct * (vz - vnz)
-        fs = np.sqrt(fsx * fsx + fsy * fsy + fsz * fsz)
         limit = mu * np.sqrt(fnx * fnx + fny * fny + fnz * fnz)
-        if fs > limit:
-            c = limit / fs
-            fsx *= c
-            fsy *= c
-            fsz *= c
+        fsx, fsy, fsz = coulomb_limit(hist, q, fsx, fsy, fsz, limit)
         add_pair_force(force, i, j, fsx, fsy, fsz)
+        store_hertz_contact(hist, q, fnx, fny, fnz, True, pos, vel, i, j, rad[j] / rsum, dx, dy,
+                            dz, mu, dt)
 
 
-@law("pair", count="touching")
+def _normal_now(v):
+    """ESyS's getAbsMuFN: |F_n - F_d| from the current positions and velocities, the damping
+    F_d with the overlap of the last force computation (m_dn), as 2.3.5 has it."""
+    dn, r_eff, dist, d = hertz_overlap_now(v)
+    e_mod = v.prms.youngsModulus
+    with np.errstate(invalid="ignore", divide="ignore"):
+        n = d / dist[:, None]
+        fn = n * (4.0 / 3.0 * e_mod * np.sqrt(r_eff) * dn ** 1.5)[:, None]
+        m1, m2 = v.p.mass[v.s1], v.p.mass[v.s2]
+        m_eff = 1.0 / (1.0 / m1 + 1.0 / m2)
+        rel = v.p.vel[v.s2] - v.p.vel[v.s1]
+        vn = (rel * n).sum(axis=1)[:, None] * n
+        ln_e = math.log(v.prms.restitution)
+        cn = (2.0 * np.sqrt(5.0 / 3.0) * ln_e / np.sqrt(ln_e ** 2 + PI ** 2)
+              * np.sqrt(m_eff * e_mod) * r_eff ** 0.25 * v.col("dn") ** 0.25)
+        f = fn - cn[:, None] * vn
+        return np.sqrt((f * f).sum(axis=1))
+
+
+@law("pair", group=RebuiltPairGroup, history=VISCO_HISTORY, count="touching",
+     fields=hertz_friction_fields(_normal_now, lambda prms: prms.youngsModulus))
 @dataclass(frozen=True)
 class HertzMindlinViscoPrms:
     """ESyS HertzMindlinViscoPrms(name, youngsModulus, poissonsRatio, dynamicMu, restitution);
@@ -106,6 +145,8 @@ class HertzMindlinViscoPrms:
     poissonsRatio: float
     dynamicMu: float
     restitution: float
+
+    init_history = staticmethod(first_contact_history(VISCO_HISTORY))
 
     def __post_init__(self):
         who = "HertzMindlinViscoPrms"
@@ -125,4 +166,4 @@ class HertzMindlinViscoPrms:
         root = math.sqrt(ln_e ** 2 + PI ** 2)
         hertz_mindlin_visco_forces(p.pos, p.vel, p.rad, p.mass, pi, pj, self.youngsModulus,
                                    self.poissonsRatio, self.dynamicMu, ln_e, root,
-                                   ctx.periodic_x, ctx.lx, ctx.dt, p.force)
+                                   ctx.periodic_x, ctx.lx, ctx.dt, hist, p.force)

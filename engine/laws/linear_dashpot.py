@@ -15,6 +15,12 @@ tests/data/esys/j_linear_dashpot_tagged).
 Parameters (ESyS names): damp, the viscosity (force time / length^2 in 3D, force time / length
 in 2D: F = damp A strain rate); cutoff, the interaction range relative to r1 + r2
 (dimensionless, > 0). Measured against ESyS 2.3.5: tests/data/esys/j_linear_dashpot(_2d).
+History (for the field savers, as ESyS's CLinearDashpotInteraction keeps them): F of the last
+step within the cut-off (ESyS's m_force; kept while beyond it) and the midpoint (x1 + x2)/2 of
+every step; ESyS recreates the interactions at each neighbour rebuild
+(ParallelInteractionStorage_NE), so both go back to zero then. Fields (ESyS's table): count (1
+per interaction of the group, within the cut-off or not), force (F, on the particle of larger
+id); position the midpoint. No checked fields.
 """
 from __future__ import annotations
 
@@ -25,16 +31,25 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_nonneg, check_positive
+from engine.laws.fields import Fields, count_one, stored_position, xyz
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
+from engine.pairs import RebuiltPairGroup
+
+#: per-pair history (for the field savers only): ESyS's m_force and m_cpos
+HISTORY = xyz("force") + xyz("cpos")
 
 
 @njit(cache=True, error_model="numpy")
-def linear_dashpot_forces(pos, vel, rad, pi, pj, damp, cutoff, two_d, periodic_x, lx, force):
+def linear_dashpot_forces(pos, vel, rad, pi, pj, damp, cutoff, two_d, periodic_x, lx, hist,
+                          force):
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
+        hist[q, 3] = (pos[i, 0] + pos[j, 0]) * 0.5
+        hist[q, 4] = (pos[i, 1] + pos[j, 1]) * 0.5
+        hist[q, 5] = (pos[i, 2] + pos[j, 2]) * 0.5
         cut = cutoff * (rad[i] + rad[j])
         if d2 >= cut * cut:
             continue
@@ -44,10 +59,18 @@ def linear_dashpot_forces(pos, vel, rad, pi, pj, damp, cutoff, two_d, periodic_x
         fx = (vel[i, 0] - vel[j, 0]) / d * damp * area
         fy = (vel[i, 1] - vel[j, 1]) / d * damp * area
         fz = (vel[i, 2] - vel[j, 2]) / d * damp * area
+        hist[q, 0] = fx
+        hist[q, 1] = fy
+        hist[q, 2] = fz
         add_pair_force(force, i, j, -fx, -fy, -fz)
 
 
-@law("pair", count="interactions")
+FIELDS = Fields(scalar={"count": count_one},
+                vector={"force": lambda v: v.esys(v.vec("force"))},
+                position=stored_position)
+
+
+@law("pair", group=RebuiltPairGroup, history=HISTORY, count="interactions", fields=FIELDS)
 @dataclass(frozen=True)
 class LinearDashpotPrms:
     """ESyS LinearDashpotPrms(name, damp, cutoff); see the module docstring."""
@@ -64,4 +87,4 @@ class LinearDashpotPrms:
 
     def apply(self, p, pi, pj, hist, ctx: Context) -> None:
         linear_dashpot_forces(p.pos, p.vel, p.rad, pi, pj, self.damp, self.cutoff, ctx.two_d,
-                              ctx.periodic_x, ctx.lx, p.force)
+                              ctx.periodic_x, ctx.lx, hist, p.force)
