@@ -28,6 +28,14 @@ Heat (only in dembatch's optional heat step, engine/thermal.py: ESyS 2.3.5's bin
 it): 1.5 h (T2 - T1)/d^2 into particle 1's heat_trans, the opposite into particle 2's.
 Units: the stiffnesses as forces per length (moments per radian), break values as forces and
 moments; lengths as the positions. Measured on ESyS 2.3.5: tests/data/esys/o_thermal_bond*.
+State per bond (the last force computation's, as ESyS keeps them): Fn, Fs, Mt, Mb, the force on
+particle 1 (ESyS's m_force) and the point c = x2 + r2/(r1 + r2) (x1 - x2) (m_cpos; 0 0 0
+before the first step). Fields (ESyS CRotThermBondedInteraction's table): count,
+potential_energy (the sum of the next four), e_pot_normal Fn^2/(2 kr), e_pot_shear Fs^2/(2 ks),
+e_pot_twist Mt^2/(2 kt), e_pot_bend Mb^2/(2 kb) (each 0 where its stiffness is 0),
+breaking_criterion Fn/Fn_max + Fs/Fs_max + Mt/Mt_max + Mb/Mb_max (ESyS's getCriterion: the
+shear term is NOT squared there, unlike the failure test above), force (on particle 1);
+position c. No checked fields.
 """
 from __future__ import annotations
 
@@ -40,6 +48,7 @@ from numba import njit
 from engine.bonds import BondGroup
 from engine.laws.base import check_name, check_nonneg, check_positive
 from engine.laws.brittle_beam import _signed_angle
+from engine.laws.fields import Fields, count_one, stored_position, xyz
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 from engine.neighbours import min_image
@@ -47,7 +56,8 @@ from engine.quaternion import matTvec, matvec, qmul, to_matrix
 from engine.thermal import check_thermal_particles, pair_heat_transfer
 
 KR, KS, KB, KT, MAX_N, MAX_S, MAX_T, MAX_B, H = range(9)
-N_FORCE, SH_FORCE, T_MOMENT, B_MOMENT = range(4)
+N_FORCE, SH_FORCE, T_MOMENT, B_MOMENT, FX, CX = 0, 1, 2, 3, 4, 7
+STATE = ("n_force", "sh_force", "t_moment", "b_moment") + xyz("force") + xyz("cpos")
 
 
 @njit(cache=True, error_model="numpy")
@@ -165,6 +175,12 @@ def rot_thermal_bond_forces(pos, pos0, quat, rad, s1, s2, const, state, periodic
         fr = math.sqrt(frx * frx + fry * fry + frz * frz)
         dist = math.sqrt(px * px + py * py + pz * pz)
         state[b, N_FORCE] = -fr if dist < rs else fr
+        state[b, FX] = fx
+        state[b, FX + 1] = fy
+        state[b, FX + 2] = fz
+        state[b, CX] = pos[j, 0] + e2 * -px
+        state[b, CX + 1] = pos[j, 1] + e2 * -py
+        state[b, CX + 2] = pos[j, 2] + e2 * -pz
         add_pair_force(force, i, j, fx, fy, fz)
         torque[i, 0] += t1x
         torque[i, 1] += t1y
@@ -196,6 +212,33 @@ def rot_thermal_bond_energy(const, state):
     return e
 
 
+def _part(k, col):
+    def energy(v):
+        kk = v.const(k)
+        f = v.col(col)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(kk != 0.0, 0.5 * (f * f) / kk, 0.0)
+    return energy
+
+
+_PARTS = {"e_pot_normal": _part(KR, "n_force"), "e_pot_shear": _part(KS, "sh_force"),
+          "e_pot_twist": _part(KT, "t_moment"), "e_pot_bend": _part(KB, "b_moment")}
+
+
+def _criterion(v):
+    return (v.col("n_force") / v.const(MAX_N) + v.col("sh_force") / v.const(MAX_S)
+            + v.col("t_moment") / v.const(MAX_T) + v.col("b_moment") / v.const(MAX_B))
+
+
+FIELDS = Fields(
+    scalar={"count": count_one,
+            "potential_energy": lambda v: (_PARTS["e_pot_normal"](v) + _PARTS["e_pot_shear"](v)
+                                           + _PARTS["e_pot_twist"](v) + _PARTS["e_pot_bend"](v)),
+            **_PARTS, "breaking_criterion": _criterion},
+    vector={"force": lambda v: v.vec("force").copy()},
+    position=stored_position)
+
+
 class RotThermalBondGroup(BondGroup):
     """A BondGroup of thermal spheres that also conducts heat in the heat step."""
 
@@ -213,7 +256,7 @@ class RotThermalBondGroup(BondGroup):
 
 
 @law("bond", group=RotThermalBondGroup, count="bonds",
-     particle_type="RotThermalSphere")
+     particle_type="RotThermalSphere", fields=FIELDS)
 @dataclass(frozen=True)
 class RotThermalBondPrms:
     """ESyS RotThermalBondPrms(name, normalK, shearK, torsionK, bendingK, normalBrkForce,
@@ -231,7 +274,8 @@ class RotThermalBondPrms:
     diffusivity: float
     tag: int
 
-    state_width = 4
+    state_columns = STATE
+    state_width = len(STATE)
     esys_type = "RotThermBonded"   # ESyS's interaction type (CheckPointer snapshots)
 
     def __post_init__(self):

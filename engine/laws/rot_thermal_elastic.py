@@ -13,7 +13,13 @@ runs it), for every pair of the group, in contact or not:
     Q_1 = 1.5 h (T2 - T1) / d^2,  Q_2 = -Q_1   (added to the particles' heat_trans)
 Units: normalK a force per length (per length^2 before the radius factor), diffusivity as the
 heat step's T rate over length^3; lengths as the positions.
-History per pair: the constants k and h and the flag that they are set.
+History per pair: the constants k and h, for the field savers ESyS's m_force (F_2, the force on
+particle 2, of the last step in contact: zero while apart) and m_cpos (the contact point
+x2 + r2/(r1 + r2) (x1 - x2) of the last step in contact, 0 0 0 before; kept while apart), and
+the flag that the constants are set. Fields (ESyS CRotThermElasticInteraction's table): count
+(1 per interaction of the group, touching or not), potential_energy (always 0 in ESyS 2.3.5: it
+is 1/2 m_nForce^2 / k and m_nForce is never set), force (F on the particle of larger id);
+position m_cpos. No checked fields.
 """
 from __future__ import annotations
 
@@ -23,11 +29,13 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_nonneg, check_positive
+from engine.laws.fields import Fields, count_one, stored_position, xyz, zeros
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 from engine.thermal import ThermalPairGroup, pair_heat_transfer, pair_scale
 
-K, H, MADE = range(3)
+K, H, FX, CX, MADE = 0, 1, 2, 5, 8
+HISTORY = ("k", "diffusivity") + xyz("force") + xyz("cpos") + ("made",)
 
 
 @njit(cache=True, error_model="numpy")
@@ -50,15 +58,31 @@ def rot_thermal_elastic_forces(pos, rad, pi, pj, normal_k, diffusivity, two_d, p
             fx = dx / d * k * f
             fy = dy / d * k * f
             fz = dz / d * k * f
+            a = rad[j] / eq
+            hist[q, FX] = fx
+            hist[q, FX + 1] = fy
+            hist[q, FX + 2] = fz
+            hist[q, CX] = pos[j, 0] + a * dx
+            hist[q, CX + 1] = pos[j, 1] + a * dy
+            hist[q, CX + 2] = pos[j, 2] + a * dz
             add_pair_force(force, i, j, -fx, -fy, -fz)
+        else:
+            hist[q, FX] = 0.0
+            hist[q, FX + 1] = 0.0
+            hist[q, FX + 2] = 0.0
+
+
+FIELDS = Fields(scalar={"count": count_one, "potential_energy": zeros},
+                vector={"force": lambda v: v.esys(v.vec("force"))},
+                position=stored_position)
 
 
 class RotThermalElasticGroup(ThermalPairGroup):
     remake = "all"
 
 
-@law("pair", group=RotThermalElasticGroup, history=("k", "diffusivity", "made"),
-     count="interactions", particle_type="RotThermalSphere")
+@law("pair", group=RotThermalElasticGroup, history=HISTORY, count="interactions",
+     particle_type="RotThermalSphere", fields=FIELDS)
 @dataclass(frozen=True)
 class RotThermalElasticPrms:
     """ESyS RotThermalElasticPrms(name, normalK, diffusivity)."""

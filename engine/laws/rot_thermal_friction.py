@@ -27,7 +27,15 @@ Heat (only in dembatch's optional heat step, engine/thermal.py: ESyS 2.3.5's bin
 runs it): for every pair of the group 1.5 h (T2 - T1)/d^2 into particle 1's heat_trans (the
 opposite into particle 2's); while slipping Q = F_s . ds into heat_frict, r1^3 : r2^3 (2D:
 r1^2 : r2^2).
-History per pair: F_s, the slipping flag, ds, kn, ks, h and the flag that they are set.
+History per pair: F_s, the slipping flag, ds, kn, ks, h, for the field savers ESyS's
+m_normal_force (F_n on particle 1), m_cpos (the contact point; x1 + r1/(r1 + r2) (x2 - x1) when
+the interaction is made, kept while apart), the touching flag and m_E_diss (|F_s . ds| while
+slipping), and the flag that the constants are set.
+Fields (ESyS CRotThermFrictionInteraction's table): count (below), sticking, slipping,
+force_deficit (always 0), dissipated_energy, potential_energy 1/2 |F_n|^2/kn + 1/2 |F_s|^2/ks;
+vectors force F_s - F_n (as 2.3.5 writes it, F_n being the normal force on particle 1) and
+normal_force F_n, both for the particle of smaller id and zero while apart; position m_cpos.
+No checked fields.
 Field "count": every interaction of the group, touching or not (ESyS's thermal friction keeps
 AInteraction's Count = 1; measured: its count SUM saver equals the group's Verlet pairs, byte for
 byte, over the n_thermal_friction run).
@@ -40,13 +48,15 @@ import numpy as np
 from numba import njit
 
 from engine.laws.base import Context, check_name, check_nonneg, check_positive
+from engine.laws.fields import Fields, count_one, stored_position, xyz, zeros
 from engine.laws.pairwise import add_pair_force, separation
 from engine.laws.registry import law
 from engine.thermal import ThermalPairGroup, pair_heat_transfer, pair_scale
 
-FS, SLIP, DS, KN, KS, H, MADE = 0, 3, 4, 7, 8, 9, 10
-HISTORY = ("shear_force_x", "shear_force_y", "shear_force_z", "slipping", "ds_x", "ds_y",
-           "ds_z", "kn", "ks", "diffusivity", "made")
+FS, SLIP, DS, KN, KS, H, FN, CP, TOUCH, EDISS, MADE = 0, 3, 4, 7, 8, 9, 10, 13, 16, 17, 18
+HISTORY = (("shear_force_x", "shear_force_y", "shear_force_z", "slipping", "ds_x", "ds_y",
+            "ds_z", "kn", "ks", "diffusivity") + xyz("normal") + xyz("cpos")
+           + ("touching", "e_diss", "made"))
 
 
 @njit(cache=True, error_model="numpy")
@@ -56,20 +66,22 @@ def rot_thermal_friction_forces(pos, vel, angvel_t, rad, pi, pj, normal_k, shear
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
+        # D = x2 - x1 (particle 1 = i)
+        dx, dy, dz, d2 = separation(pos, j, i, periodic_x, lx)
+        eq = rad[i] + rad[j]
         if hist[q, MADE] == 0.0:
             s, sh = pair_scale(rad[i], rad[j], two_d)
             hist[q, KN] = s * normal_k
             hist[q, KS] = s * shear_k
             hist[q, H] = sh * diffusivity
             hist[q, MADE] = 1.0
-        # D = x2 - x1 (particle 1 = i)
-        dx, dy, dz, d2 = separation(pos, j, i, periodic_x, lx)
-        eq = rad[i] + rad[j]
+            a1 = rad[i] / eq              # ESyS's constructor: m_cpos = x1 + (x2 - x1) r1/r0
+            hist[q, CP] = pos[i, 0] + dx * a1
+            hist[q, CP + 1] = pos[i, 1] + dy * a1
+            hist[q, CP + 2] = pos[i, 2] + dz * a1
         if not d2 < eq * eq:
-            hist[q, 0] = 0.0
-            hist[q, 1] = 0.0
-            hist[q, 2] = 0.0
-            hist[q, SLIP] = 0.0
+            for c in (0, 1, 2, SLIP, FN, FN + 1, FN + 2, TOUCH, EDISS):
+                hist[q, c] = 0.0
             continue
         kn = hist[q, KN]
         ks = hist[q, KS]
@@ -137,14 +149,23 @@ def rot_thermal_friction_forces(pos, vel, angvel_t, rad, pi, pj, normal_k, shear
             fy = m * ty / t_norm
             fz = m * tz / t_norm
             hist[q, SLIP] = 1.0
+            hist[q, EDISS] = abs(fx * sx + fy * sy + fz * sz)
         else:
             fx = tx
             fy = ty
             fz = tz
             hist[q, SLIP] = 0.0
+            hist[q, EDISS] = 0.0
         hist[q, 0] = fx
         hist[q, 1] = fy
         hist[q, 2] = fz
+        hist[q, FN] = fnx
+        hist[q, FN + 1] = fny
+        hist[q, FN + 2] = fnz
+        hist[q, CP] = cx
+        hist[q, CP + 1] = cy
+        hist[q, CP + 2] = cz
+        hist[q, TOUCH] = 1.0
         add_pair_force(force, i, j, fnx, fny, fnz)
         add_pair_force(force, i, j, fx, fy, fz)
         torque[i, 0] += l1y * fz - l1z * fy
@@ -175,12 +196,35 @@ def friction_heat(rad, pi, pj, hist, two_d, heat_frict):
         heat_frict[j] += qf * (1.0 - ratio)
 
 
+def _touching(v):
+    return v.col("touching") > 0
+
+
+def _energy(v):
+    fn, fs = v.vec("normal"), v.vec("shear_force")
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return (((0.5 * fn) * fn).sum(axis=1) / v.col("kn")
+                + ((0.5 * fs) * fs).sum(axis=1) / v.col("ks"))
+
+
+FIELDS = Fields(
+    scalar={"count": count_one,
+            "sticking": lambda v: (_touching(v) & (v.col("slipping") == 0)).astype(float),
+            "slipping": lambda v: (v.col("slipping") > 0).astype(float),
+            "force_deficit": zeros,
+            "dissipated_energy": lambda v: v.col("e_diss").copy(),
+            "potential_energy": _energy},
+    vector={"force": lambda v: v.esys(v.vec("shear_force") - v.vec("normal")),
+            "normal_force": lambda v: v.esys(v.vec("normal"))},
+    position=stored_position)
+
+
 class RotThermalFrictionGroup(ThermalPairGroup):
     remake = "separated"
 
 
 @law("pair", group=RotThermalFrictionGroup, history=HISTORY,
-     count="interactions", particle_type="RotThermalSphere")
+     count="interactions", particle_type="RotThermalSphere", fields=FIELDS)
 @dataclass(frozen=True)
 class RotThermalFrictionPrms:
     """ESyS RotThermalFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, diffusivity)."""
