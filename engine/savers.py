@@ -210,9 +210,15 @@ def check_field(group, kind: str, field: str) -> None:
     if field not in field_names(group, kind):
         names = field_names(group, kind)
         what = {"scalar": "scalar", "checked": "checked scalar", "vector": "vector"}[kind]
+        why = ""
+        if not any(field_names(group, k) for k in ("scalar", "checked", "vector")):
+            # measured: ESyS 2.3.5's createFieldSaver raises "No interaction named '<name>' has
+            # been created in this model" for wall, mesh, damping and body-force groups
+            why = (" (ESyS 2.3.5 has interaction field savers only for particle-pair and bond "
+                   "groups; walls: WallVectorFieldSaverPrms, meshes: TriangleVectorFieldSaverPrms)")
         raise ValueError(f"interaction group {group.name!r} ({type(prms_of(group)).__name__}) "
                          f"has no {what} field {field!r}; its {what} fields: "
-                         f"{', '.join(names) or 'none'}")
+                         f"{', '.join(names) or 'none'}{why}")
 
 
 def _view(sim, group, tag=None) -> InteractionView:

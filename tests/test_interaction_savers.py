@@ -65,7 +65,7 @@ def _same(name: str, ours: str, theirs: str) -> bool:
     return a[:head] == b[:head] and sorted(a[head:]) == sorted(b[head:])
 
 
-@pytest.mark.parametrize("case", CASES)      # all six together: ~3 s
+@pytest.mark.parametrize("case", CASES)      # all nine together: ~4 s
 def test_interaction_savers_match_esys(case, tmp_path):
     run_esys_script(HERE / "data" / "esys_isavers" / case / "script.py", tmp_path)
     want = esys_files(case)
@@ -170,6 +170,23 @@ def test_bad_interaction_savers_fail_in_one_line(make, words, tmp_path, monkeypa
     assert "\n" not in msg
     for w in words:
         assert w in msg, msg
+
+
+def test_wall_damping_and_body_groups_have_no_interaction_fields(tmp_path, monkeypatch):
+    """ESyS 2.3.5 refuses interaction savers of wall, mesh, damping and body-force groups ("No
+    interaction named ... has been created in this model", measured): a one-line error."""
+    monkeypatch.chdir(tmp_path)
+    lsm, sim = _model()
+    from engine.compat.vec import Vec3
+    sim.createWall(name="w", posn=Vec3(0, -1.5, 0), normal=Vec3(0, 1, 0))
+    sim.createInteractionGroup(lsm.NRotElasticWallPrms(name="wel", wallName="w", normalK=1e3))
+    sim.createInteractionGroup(lsm.LinDampingPrms(name="damp", viscosity=0.1, maxIterations=50))
+    sim.createInteractionGroup(lsm.GravityPrms(name="g", acceleration=Vec3(0, -9.81, 0)))
+    for grp in ("wel", "damp", "g"):
+        with pytest.raises(ValueError) as e:
+            sim.createFieldSaver(lsm.InteractionScalarFieldSaverPrms(grp, "count", "f", "SUM",
+                                                                     0, 10, 1))
+        assert "\n" not in str(e.value) and "only for particle-pair and bond" in str(e.value)
 
 
 def test_tagged_interaction_saver_needs_tag_and_mask():
