@@ -49,7 +49,10 @@ def _check_widths(path, grp) -> None:
     from engine.laws import law_of
     prms = prms_of(grp)
     if isinstance(getattr(grp, "history", None), np.ndarray):
-        want, have, what = law_of(prms).history_width, grp.history.shape[1], "per-pair history"
+        rec = law_of(prms)
+        have, what = grp.history.shape[1], "per-pair history"
+        # lean (the law's own columns) or with the field savers' columns (PairGroup)
+        want = rec.lean_width if have != rec.history_width else have
     elif isinstance(getattr(grp, "state", None), np.ndarray) and hasattr(prms, "state_width"):
         want, have, what = prms.state_width, grp.state.shape[1], "per-bond state"
     else:

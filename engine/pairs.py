@@ -52,7 +52,8 @@ class PairGroup:
         self.pi = np.zeros(0, np.int64)
         self.pj = np.zeros(0, np.int64)
         self.keys = np.zeros(0, np.int64)
-        self.history = np.zeros((sim.neighbours.n_pairs, law_of(prms).history_width))
+        # lean (the law's own columns) until a saver asks for the fields: enable_fields
+        self.history = np.zeros((sim.neighbours.n_pairs, law_of(prms).lean_width))
         # the tag filter (plain scalars, so checkpoints keep them); see the module docstring
         self.tagged = False
         self.tag1 = self.mask1 = self.tag2 = self.mask2 = 0
@@ -111,7 +112,27 @@ class PairGroup:
         if init is not None and self.history.shape[1]:
             idx = np.flatnonzero(rows)
             if idx.shape[0]:
-                self.history[idx] = init(sim, self.pi[idx], self.pj[idx])
+                self.history[idx] = init(sim, self.pi[idx],
+                                         self.pj[idx])[:, :self.history.shape[1]]
+
+    @property
+    def fields_on(self) -> bool:
+        """Whether the group keeps the history columns its field savers read."""
+        return self.history.shape[1] == law_of(self.prms).history_width
+
+    def enable_fields(self, sim) -> None:
+        """Keep the law's field-saver columns from now on (a saver asks for them): the
+        history widens with those columns, set as a new pair's would be."""
+        rec = law_of(self.prms)
+        lean, full = self.history.shape[1], rec.history_width
+        if lean == full:
+            return
+        wide = np.zeros((self.history.shape[0], full))
+        wide[:, :lean] = self.history
+        init = getattr(self.prms, "init_history", None)
+        if init is not None and self.keys.shape[0]:
+            wide[:, lean:] = init(sim, self.pi, self.pj)[:, lean:]
+        self.history = wide
 
     def admit(self, sim, keys: np.ndarray) -> None:
         """Pairs released by broken bonds join the group (those in the Verlet list): appended

@@ -243,6 +243,10 @@ def interaction_values(sim, group, kind: str, field: str, tag=None):
     """(view, values) of a declared field over the interactions counted here: values (n,),
     (n, 3), or for "checked" the values where valid (and the view cut to those)."""
     check_field(group, kind, field)
+    if not getattr(group, "fields_on", True):
+        raise ValueError(f"interaction group {group.name!r}: its per-interaction fields are kept "
+                         f"only while a saver asks for them (Simulation.sync_saver_fields); "
+                         f"add the saver to sim.savers before the steps it reads")
     v = _view(sim, group, tag)
     fn = law_fields(group).table(kind)[field]
     if kind != "checked":

@@ -457,10 +457,26 @@ class Simulation:
         """What ESyS does on the first call of runOneStep: a forced rebuild, then step-0 saves."""
         if self._started:
             return
+        self.sync_saver_fields()
         self._rebuild()
         self._started = True
         for s in self.savers:
             s.on_step(self)
+
+    def sync_saver_fields(self) -> None:
+        """Groups that a saver reads interaction fields of keep them from now on
+        (PairGroup.enable_fields; without such a saver a group's history holds only what its
+        law needs, so the step does not pay for the fields). Cheap when the savers have not
+        changed; called before every step's neighbour rebuild and force pass."""
+        if len(self.savers) == getattr(self, "_savers_seen", -1):
+            return
+        self._savers_seen = len(self.savers)
+        for s in self.savers:
+            spec = getattr(s, "spec", None) or {}
+            if str(spec.get("kind", "")).startswith("interaction_") and "group" in spec:
+                g = self.group(spec["group"])
+                if hasattr(g, "enable_fields"):
+                    g.enable_fields(self)
 
     def inner_bounds(self):
         """(lo, hi, which axes to test) of the grid-aligned domain; cached."""
@@ -481,6 +497,7 @@ class Simulation:
     def step_once(self) -> None:
         if not self._started:
             self.start()
+        self.sync_saver_fields()
         t = self.timer
         if t is not None:
             t.begin()

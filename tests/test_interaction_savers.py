@@ -203,6 +203,8 @@ def test_every_declared_field_is_vectorised_over_a_group():
     from engine.savers import field_names, make_quantity, quantity_width
     lsm, sim = _model()
     eng = sim._engine()
+    for g in ("el", "fr"):      # what a saver of the group's fields does (sync_saver_fields)
+        eng.group(g).enable_fields(eng)
     eng.start()
     eng.step_once()
     for g in ("el", "fr"):
@@ -219,24 +221,39 @@ def test_every_declared_field_is_vectorised_over_a_group():
                 assert rec["id1"].shape[0] == rec["value"].shape[0] <= 1
 
 
-def test_a_checkpoint_with_a_narrower_history_fails_in_one_line(tmp_path):
-    """Checkpoints of an engine whose friction law kept only F_s (3 columns) cannot continue."""
+def test_lean_checkpoints_load_and_other_widths_fail_in_one_line(tmp_path):
+    """A friction group's history is its law's own columns (F_s: 3, as the engine kept before
+    the field savers) or those plus the field savers' columns: both load (a checkpoint of the
+    older engine continues); any other width fails in one line."""
     import h5py
 
     from engine.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+    from engine.savers import Saver, Schedule
     _, sim = _model()
     eng = sim._engine()
+    eng.group("fr").enable_fields(eng)
     eng.start()
     eng.step_once()
     path = tmp_path / "ck.h5"
     save_checkpoint(eng, path)
-    with h5py.File(path, "r+") as f:
-        for k in f["groups"]:
-            g = f["groups"][k]
-            if "history" in g and '"fr"' in g.attrs["prms"]:
-                old = g["history"][()][:, :3]
-                del g["history"]
-                g.create_dataset("history", data=old)
-    with pytest.raises(CheckpointError, match="per-pair history of 3 columns") as e:
+
+    def cut(width):
+        with h5py.File(path, "r+") as f:
+            for k in f["groups"]:
+                g = f["groups"][k]
+                if "history" in g and '"fr"' in g.attrs["prms"]:
+                    old = g["history"][()][:, :width]
+                    del g["history"]
+                    g.create_dataset("history", data=old)
+    cut(5)
+    with pytest.raises(CheckpointError, match="per-pair history of 5 columns") as e:
         load_checkpoint(path)
     assert "\n" not in str(e.value)
+    save_checkpoint(eng, path)
+    cut(3)
+    lean = load_checkpoint(path)
+    assert lean.group("fr").history.shape[1] == 3 and not lean.group("fr").fields_on
+    lean.savers.append(Saver("s", {"kind": "interaction_scalar", "group": "fr",
+                                   "field": "slipping"}, Schedule(0, 100, 1), None))
+    lean.step_once()                    # a saver asks for the fields: they come back
+    assert lean.group("fr").fields_on

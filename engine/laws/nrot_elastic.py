@@ -45,13 +45,14 @@ def elastic_pair_forces(pos, rad, pi, pj, k, mode, periodic_x, lx, force, hist, 
     """Linear repulsion k_eff (r1 + r2 - d) along the centre line, k_eff = scaled_stiffness;
     hist[q] = (force on j, contact point) of the pairs in contact (ELASTIC_HISTORY); with
     ``reset`` the stored force of pairs apart is zeroed (RotElastic), else kept (NRotElastic)."""
+    wide = hist.shape[1] > 0        # only while field savers ask (PairGroup.enable_fields)
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            if reset:
+            if reset and wide:
                 hist[q, 0] = 0.0
                 hist[q, 1] = 0.0
                 hist[q, 2] = 0.0
@@ -59,8 +60,9 @@ def elastic_pair_forces(pos, rad, pi, pj, k, mode, periodic_x, lx, force, hist, 
             d = np.sqrt(d2)
             f = scaled_stiffness(k, rsum, mode) * (rsum - d) / d
             add_pair_force(force, i, j, f * dx, f * dy, f * dz)
-            store_contact(hist, q, 0, -(f * dx), -(f * dy), -(f * dz), pos, j, rad[j] / rsum,
-                          dx, dy, dz)
+            if wide:
+                store_contact(hist, q, 0, -(f * dx), -(f * dy), -(f * dz), pos, j,
+                              rad[j] / rsum, dx, dy, dz)
 
 
 @njit(cache=True, error_model="numpy")
@@ -96,7 +98,7 @@ def _k_eff(v):
     return prms.normalK / rsum if v.ctx.two_d else prms.normalK * rsum * 0.25
 
 
-@law("pair", group=RebuiltPairGroup, history=ELASTIC_HISTORY, count="interactions",
+@law("pair", group=RebuiltPairGroup, history=ELASTIC_HISTORY, keep=0, count="interactions",
      fields=elastic_fields(_k_eff))
 @dataclass(frozen=True)
 class NRotElasticPrms:

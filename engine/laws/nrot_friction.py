@@ -37,6 +37,8 @@ from engine.laws.registry import law
 
 #: per-pair history: the shear spring, then what the field savers read (module docstring)
 HISTORY = xyz("shear_force") + xyz("normal") + xyz("cpos") + ("touching", "slipping", "e_diss")
+#: the columns the law itself reads (the shear spring); the rest only while fields are saved
+KEEP = 3
 
 
 @njit(cache=True, error_model="numpy")
@@ -49,14 +51,19 @@ def friction_scale(rsum: float, scaling: bool, two_d: bool) -> float:
 @njit(cache=True, error_model="numpy")
 def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, periodic_x, lx,
                          dt, shear, force):
+    wide = shear.shape[1] > KEEP       # the field savers' columns too (PairGroup.enable_fields)
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            for c in (0, 1, 2, 3, 4, 5, 9, 10, 11):   # all but the contact point
-                shear[q, c] = 0.0
+            shear[q, 0] = 0.0
+            shear[q, 1] = 0.0
+            shear[q, 2] = 0.0
+            if wide:
+                for c in (3, 4, 5, 9, 10, 11):   # all but the contact point
+                    shear[q, c] = 0.0
             continue
         d = np.sqrt(d2)
         s = friction_scale(rsum, scaling, two_d)
@@ -86,11 +93,12 @@ def nrot_friction_forces(pos, vel, rad, pi, pj, kn, ks, mu, scaling, two_d, peri
         shear[q, 0] = fsx
         shear[q, 1] = fsy
         shear[q, 2] = fsz
-        store_contact(shear, q, 3, -(fn_mag * nx), -(fn_mag * ny), -(fn_mag * nz), pos, j,
-                      rad[j] / rsum, dx, dy, dz)
-        shear[q, 9] = 1.0
-        shear[q, 10] = 1.0 if slipping else 0.0
-        shear[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
+        if wide:
+            store_contact(shear, q, 3, -(fn_mag * nx), -(fn_mag * ny), -(fn_mag * nz), pos, j,
+                          rad[j] / rsum, dx, dy, dz)
+            shear[q, 9] = 1.0
+            shear[q, 10] = 1.0 if slipping else 0.0
+            shear[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
         add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
 
 
@@ -112,7 +120,7 @@ FIELDS = Fields(scalar=FRICTION_SCALARS, checked=FRICTION_CHECKED,
                 position=stored_position)
 
 
-@law("pair", history=HISTORY, count="touching", fields=FIELDS)
+@law("pair", history=HISTORY, count="touching", fields=FIELDS, keep=KEEP)
 @dataclass(frozen=True)
 class NRotFrictionPrms:
     """ESyS NRotFrictionPrms(name, normalK, dynamicMu, shearK, scaling=False)."""

@@ -21,6 +21,10 @@ group            how its interaction group is built: ``group(prms, sim) -> group
                  "damping" -> the parameter record itself (it has ``apply(particles, ctx)``)
 history          names of the per-pair history columns of a pair law (its width is their
                  number; () for none)
+keep             how many leading history columns the law itself reads from step to step
+                 (None: all); the others only serve the interaction field savers, and a
+                 group keeps them only while a saver asks for its fields
+                 (PairGroup.enable_fields), so that the step does not pay for them
 rotational_only  needs rotating particles (particleType="RotSphere" or "RotThermalSphere")
 particle_type    needs exactly this particleType (e.g. "RotThermalSphere"; None: any)
 count            what the field saver's "count" counts in this group: "bonds", "interactions"
@@ -60,6 +64,7 @@ class Law:
     order: int = 0
     particle_type: str | None = None
     fields: object = None
+    keep: int | None = None
 
     @property
     def name(self) -> str:
@@ -70,6 +75,11 @@ class Law:
     def history_width(self) -> int:
         return len(self.history)
 
+    @property
+    def lean_width(self) -> int:
+        """The history columns a group has while no saver asks for its fields."""
+        return self.history_width if self.keep is None else self.keep
+
 
 #: ESyS parameter class name -> Law, in registration order
 LAWS: dict[str, Law] = {}
@@ -77,7 +87,8 @@ LAWS: dict[str, Law] = {}
 
 def law(category: str, *, group: Callable | None = None, history: tuple[str, ...] = (),
         rotational_only: bool = False, count: str | None = None, single: bool = False,
-        order: int = 0, particle_type: str | None = None, fields=None):
+        order: int = 0, particle_type: str | None = None, fields=None,
+        keep: int | None = None):
     """Class decorator: register the parameter record it decorates (see the module docstring).
     Registering a second class of the same name replaces the first."""
     if category not in CATEGORIES:
@@ -90,7 +101,7 @@ def law(category: str, *, group: Callable | None = None, history: tuple[str, ...
 
     def register(cls: type) -> type:
         LAWS[cls.__name__] = Law(cls, category, group, tuple(history), rotational_only, count,
-                                 single, order, particle_type, fields)
+                                 single, order, particle_type, fields, keep)
         return cls
     return register
 

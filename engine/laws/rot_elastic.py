@@ -31,7 +31,7 @@ def _k_eff(v):
     return np.full(v.n, v.prms.normalK) if v.ctx.two_d else v.prms.normalK * v.rsum() * 0.5
 
 
-@law("pair", group=RebuiltPairGroup, history=ELASTIC_HISTORY, rotational_only=True,
+@law("pair", group=RebuiltPairGroup, history=ELASTIC_HISTORY, keep=0, rotational_only=True,
      count="interactions", fields=elastic_fields(_k_eff))
 @dataclass(frozen=True)
 class RotElasticPrms:

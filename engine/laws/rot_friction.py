@@ -68,14 +68,20 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, scale_m
                         mu_dyn, mu_static, periodic_x, lx, dt, hist, force, torque):
     """kn = kn_coef * s with s = 1 (scale_mode 0), r1 + r2 (1) or min(r1, r2)^2 / (r1 + r2)
     (2); likewise ks."""
+    wide = hist.shape[1] > KEEP     # the field savers' columns too (PairGroup.enable_fields)
     for q in range(pi.shape[0]):
         i = pi[q]
         j = pj[q]
         dx, dy, dz, d2 = separation(pos, i, j, periodic_x, lx)
         rsum = rad[i] + rad[j]
         if d2 >= rsum * rsum:
-            for c in (0, 1, 2, 3, 4, 5, 6, 10, 11):   # all but the contact point
-                hist[q, c] = 0.0
+            hist[q, 0] = 0.0
+            hist[q, 1] = 0.0
+            hist[q, 2] = 0.0
+            hist[q, 3] = 0.0
+            if wide:
+                for c in (4, 5, 6, 10, 11):   # all but the contact point
+                    hist[q, c] = 0.0
             continue
         d = np.sqrt(d2)
         if scale_mode == 1:
@@ -125,10 +131,11 @@ def rot_friction_forces(pos, vel, angvel, rad, pi, pj, kn_coef, ks_coef, scale_m
         hist[q, 1] = fsy
         hist[q, 2] = fsz
         hist[q, 3] = 1.0 if slipping else 0.0
-        store_contact(hist, q, 4, -(fn_mag * nx), -(fn_mag * ny), -(fn_mag * nz), pos, j, a2,
-                      dx, dy, dz)
-        hist[q, 10] = 1.0
-        hist[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
+        if wide:
+            store_contact(hist, q, 4, -(fn_mag * nx), -(fn_mag * ny), -(fn_mag * nz), pos, j,
+                          a2, dx, dy, dz)
+            hist[q, 10] = 1.0
+            hist[q, 11] = abs(fsx * sx + fsy * sy + fsz * sz) if slipping else 0.0
         add_pair_force(force, i, j, fn_mag * nx + fsx, fn_mag * ny + fsy, fn_mag * nz + fsz)
         torque[i, 0] += l1y * fsz - l1z * fsy
         torque[i, 1] += l1z * fsx - l1x * fsz
@@ -153,6 +160,8 @@ def _scaling(scaling: bool, mean_r: bool, ctx: Context) -> tuple[int, float]:
 #: per-pair history of both frictional laws: the shear spring force and the slipping flag, then
 #: what the field savers read (module docstring)
 ROT_FRICTION_HISTORY = FRICTION_HISTORY
+#: the columns the laws keep without field savers: the shear spring and the slipping flag
+KEEP = 4
 
 
 def _slip_distance(v):
@@ -188,8 +197,8 @@ def _stiffnesses(prms, v, kn_coef, ks_coef, mode):
     return kn_coef * sc, ks_coef * sc
 
 
-@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching",
-     fields=ROT_FRICTION_FIELDS)
+@law("pair", history=ROT_FRICTION_HISTORY, keep=KEEP, rotational_only=True,
+     count="touching", fields=ROT_FRICTION_FIELDS)
 @dataclass(frozen=True)
 class FrictionPrms:
     """ESyS FrictionPrms(name, youngsModulus, poissonsRatio, dynamicMu, staticMu)."""
@@ -237,8 +246,8 @@ class FrictionPrms:
                             p.force, p.torque)
 
 
-@law("pair", history=ROT_FRICTION_HISTORY, rotational_only=True, count="touching",
-     fields=ROT_FRICTION_FIELDS)
+@law("pair", history=ROT_FRICTION_HISTORY, keep=KEEP, rotational_only=True,
+     count="touching", fields=ROT_FRICTION_FIELDS)
 @dataclass(frozen=True)
 class RotFrictionPrms:
     """ESyS RotFrictionPrms(name, normalK, dynamicMu, staticMu, shearK, scaling=True,
