@@ -95,12 +95,26 @@ class PairGroup:
         new = np.zeros((keys.shape[0], self.history.shape[1]))
         if self.history.shape[1] and self.keys.shape[0]:
             remap_rows(self.keys, self.history, keys, new)
-        fresh = ~np.isin(keys, self.keys)
-        self.pi, self.pj, self.keys, self.history = pi, pj, keys, new
+        init = self._init()
         persistent = getattr(self.prms, "persistent", None)
-        if persistent is not None and old_keys is not None:
-            fresh |= ~persistent(sim, pi, pj)
-        self._init_rows(sim, fresh)
+        # pairs new to the group start with zero rows (``new``); only a law's init_history
+        # needs them found
+        fresh = ~np.isin(keys, self.keys) if init is not None else None
+        if init is None and not self._lean():
+            persistent = None           # _init_rows would change nothing
+        self.pi, self.pj, self.keys, self.history = pi, pj, keys, new
+        if persistent is not None and old_keys is not None and self.history.shape[1]:
+            gone = ~persistent(sim, pi, pj)
+            fresh = gone if fresh is None else fresh | gone
+        if fresh is not None:
+            self._init_rows(sim, fresh)
+
+    def _lean(self) -> bool:
+        return not self.fields_on and law_of(self.prms).keep is not None
+
+    def _init(self):
+        """The law's init_history, unless the group is lean (it sets only field columns)."""
+        return None if self._lean() else getattr(self.prms, "init_history", None)
 
     def _init_rows(self, sim, rows) -> None:
         """History rows of pairs that have just joined the group: the law's
@@ -108,12 +122,14 @@ class PairGroup:
         constructor sets), else zeros. A law with ``persistent(sim, pi, pj) -> mask`` (ESyS's
         isPersistent, of its ParallelInteractionStorage_ED) keeps the history of only those
         pairs at a neighbour rebuild; the others start again as new pairs."""
-        init = getattr(self.prms, "init_history", None)
-        if init is not None and self.history.shape[1]:
-            idx = np.flatnonzero(rows)
-            if idx.shape[0]:
-                self.history[idx] = init(sim, self.pi[idx],
-                                         self.pj[idx])[:, :self.history.shape[1]]
+        idx = np.flatnonzero(rows)
+        if not self.history.shape[1] or not idx.shape[0]:
+            return
+        init = self._init()
+        if init is not None:
+            self.history[idx] = init(sim, self.pi[idx], self.pj[idx])
+        elif self._lean():              # what init_history would set there: zeros
+            self.history[idx] = 0.0
 
     @property
     def fields_on(self) -> bool:

@@ -169,10 +169,9 @@ def first_contact_history(names: tuple[str, ...]):
 
 def touching_now(sim, pi, pj) -> np.ndarray:
     """ESyS's isPersistent of the frictional laws: d^2 <= (r1 + r2)^2 now."""
-    p = sim.particles
-    d = min_image_rows(p.pos[pi] - p.pos[pj], sim.domain)
-    rs = p.rad[pi] + p.rad[pj]
-    return (d * d).sum(axis=1) <= rs * rs
+    from engine.laws.pairwise import touching_pairs
+    c = sim.ctx
+    return touching_pairs(sim.particles.pos, sim.particles.rad, pi, pj, c.periodic_x, c.lx)
 
 
 #: per-pair history of the Hertzian elastic laws (for the field savers): ESyS's m_force (the

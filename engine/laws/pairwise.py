@@ -49,3 +49,16 @@ def coulomb_limit(hist, q, fsx, fsy, fsz, limit):
     hist[q, 2] = fsz
     hist[q, 3] = 1.0 if slipping else 0.0
     return fsx, fsy, fsz
+
+
+@njit(cache=True, error_model="numpy")
+def touching_pairs(pos, rad, pi, pj, periodic_x, lx):
+    """Mask of the pairs (slots pi, pj) with d^2 <= (r1 + r2)^2."""
+    out = np.empty(pi.shape[0], np.bool_)
+    for q in range(pi.shape[0]):
+        i = pi[q]
+        j = pj[q]
+        _, _, _, d2 = separation(pos, i, j, periodic_x, lx)
+        rs = rad[i] + rad[j]
+        out[q] = d2 <= rs * rs
+    return out

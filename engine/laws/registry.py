@@ -24,7 +24,8 @@ history          names of the per-pair history columns of a pair law (its width 
 keep             how many leading history columns the law itself reads from step to step
                  (None: all); the others only serve the interaction field savers, and a
                  group keeps them only while a saver asks for its fields
-                 (PairGroup.enable_fields), so that the step does not pay for them
+                 (PairGroup.enable_fields), so that the step does not pay for them; the law's
+                 ``init_history`` (if any) may set only those further columns
 rotational_only  needs rotating particles (particleType="RotSphere" or "RotThermalSphere")
 particle_type    needs exactly this particleType (e.g. "RotThermalSphere"; None: any)
 count            what the field saver's "count" counts in this group: "bonds", "interactions"
