@@ -29,11 +29,11 @@ Recording per-particle values into a series (spec "reduce": "none", engine/saver
 one column per selected particle (three for vectors): meant for small fixed sets, e.g. a tag;
 an HDF5 series (engine/series.py) has a fixed width and chunks of 4096 rows.
 
-Not provided: sigma_xx_2d, sigma_xy_2d, sigma_yy_2d and sigma_d (ESyS's per-particle stress
-sum -F (x) (c - x) over every force application point c; dembatch's laws do not report their
-application points). ``field_error`` says so in one line. (For the record, ESyS 2.3.5's sigma_d
-is sum_ij (s_ij - tr(s) delta_ij)^2: the trace is not divided by 3, Matrix3::norm is the
-*squared* Frobenius norm and no area scaling is applied.)
+Particle stress (engine/stress.py): ESyS's matrix s = -sum F (x) (c - x) over the forces of
+the step's force pass and their application points c;
+  sigma_xx_2d, sigma_xy_2d, sigma_yy_2d   s_00, s_01, s_11 / (pi r^2)
+  sigma_d        sum_ij (s_ij - tr(s) delta_ij)^2 (ESyS 2.3.5: the trace is not divided by 3,
+                 Matrix3::norm is the *squared* Frobenius norm and no area scaling is applied)
 """
 from __future__ import annotations
 
@@ -41,19 +41,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from engine.stress import STRESS_FIELDS, particle_stress, stress_values
+
 ROT = ("RotSphere",)
 BOTH = ("NRotSphere", "RotSphere")
 
 #: scalar field -> particle types that have it
 SCALAR_FIELDS = {"id": BOTH, "tag": BOTH, "radius": BOTH, "v_abs": BOTH, "e_kin": BOTH,
-                 "e_kin_linear": ROT, "e_kin_rot": ROT}
+                 "e_kin_linear": ROT, "e_kin_rot": ROT, "sigma_xx_2d": BOTH, "sigma_xy_2d": BOTH,
+                 "sigma_yy_2d": BOTH, "sigma_d": BOTH}
 #: vector field -> particle types that have it
 VECTOR_FIELDS = {"displacement": BOTH, "position": BOTH, "force": BOTH, "velocity": BOTH,
                  "ang_velocity": ROT}
 #: ESyS fields dembatch does not compute, with the reason
-MISSING_FIELDS = {n: "ESyS's particle stress needs every force's application point, which "
-                     "dembatch's laws do not report"
-                  for n in ("sigma_xx_2d", "sigma_xy_2d", "sigma_yy_2d", "sigma_d")}
+MISSING_FIELDS: dict[str, str] = {}
 
 TRIANGLE_SCALAR_FIELDS = ("pressure",)
 TRIANGLE_VECTOR_FIELDS = ("force",)
@@ -63,7 +64,7 @@ _NEEDS = {"id": ("id",), "tag": ("tag",), "radius": ("rad",), "v_abs": ("vel",),
           "e_kin": ("mass", "vel", "inertia", "angvel"), "e_kin_linear": ("mass", "vel"),
           "e_kin_rot": ("inertia", "angvel"), "displacement": ("pos", "pos0"),
           "position": ("pos",), "force": ("force",), "velocity": ("vel",),
-          "ang_velocity": ("angvel",)}
+          "ang_velocity": ("angvel",), **{n: ("rad", "stress") for n in STRESS_FIELDS}}
 
 
 def particle_type(sim) -> str:
@@ -115,6 +116,8 @@ def _values(field: str, a: dict, rotational: bool) -> np.ndarray:
         return a["vel"].copy()
     if field == "ang_velocity":
         return a["angvel"].copy()
+    if field in STRESS_FIELDS:
+        return stress_values(field, a["stress"], a["rad"])
     raise ValueError(f"unknown particle field {field!r}")
 
 
@@ -125,6 +128,29 @@ def _check(sim, field: str) -> bool:
     if msg is not None:
         raise ValueError(msg)
     return vector
+
+
+def _stress_of(sim) -> np.ndarray:
+    """ESyS's stress matrices of the particle slots (engine/stress.py); from now on the
+    simulation records its force passes for them."""
+    sim.record_force_pass = True
+    return particle_stress(sim)
+
+
+def _local(sim, f: str) -> np.ndarray:
+    return _stress_of(sim) if f == "stress" else getattr(sim.particles, f)
+
+
+def _gather(sim, names):
+    """sim.gather_particles(names), with the computed "stress" among them."""
+    if "stress" not in names:
+        return sim.gather_particles(names)
+    p = sim.particles
+    p.stress = _stress_of(sim)
+    try:
+        return sim.gather_particles(names)
+    finally:
+        del p.stress
 
 
 def _selected(tags: np.ndarray, tag, mask) -> np.ndarray:
@@ -150,7 +176,7 @@ def particle_field(sim, field: str, tag=None, mask=None) -> ParticleField:
     (collective on ranks)."""
     _check(sim, field)
     names = sorted({"id", "tag", "pos", "rad", *_NEEDS[field]})
-    whole, inner = sim.gather_particles(names)
+    whole, inner = _gather(sim, names)
     keep = inner & _selected(whole["tag"], tag, mask)
     order = np.argsort(whole["id"][keep], kind="stable")
     a = {f: whole[f][keep][order] for f in names}
@@ -174,7 +200,7 @@ def particle_sum(sim, field: str, tag=None, mask=None):
         return sequential_sum(particle_field(sim, field, tag, mask).values)
     p, n = sim.particles, sim.n_owned
     keep = sim.inner_mask()[:n] & _selected(p.tag[:n], tag, mask)
-    a = {f: getattr(p, f)[:n][keep] for f in _NEEDS[field]}
+    a = {f: _local(sim, f)[:n][keep] for f in _NEEDS[field]}
     local = _values(field, a, sim.rotational)
     return float(sim.reduce_sum(float(sequential_sum(local))))
 

@@ -86,6 +86,10 @@ class Simulation:
         self.pre_step: list = []
         self.post_step: list = []
         self.savers: list = []
+        #: (step, positions, {id(wall): origin}) of the last force pass, kept only while a saver
+        #: needs ESyS's particle stress (engine/stress.py); ``record_force_pass`` turns it on
+        self.force_pass = None
+        self.record_force_pass = False
         self.step = 0
         self.n_removed = 0
         self.removed_mass = 0.0
@@ -427,6 +431,9 @@ class Simulation:
     def compute_forces(self) -> None:
         p = self.particles
         ctx = self.ctx
+        if self.record_force_pass:
+            self.force_pass = (self.step, p.pos.copy(),
+                               {id(w): w.origin.copy() for w in self.walls.values()})
         zero_rows(p.force)
         if self.rotational:
             zero_rows(p.torque)
@@ -459,6 +466,8 @@ class Simulation:
             return
         self._rebuild()
         self._started = True
+        from engine.stress import needs_stress
+        self.record_force_pass = self.record_force_pass or any(map(needs_stress, self.savers))
         for s in self.savers:
             s.on_step(self)
 

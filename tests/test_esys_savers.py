@@ -134,8 +134,6 @@ BAD = [
      "ParticleScalarFieldSaverPrms: fieldName 'e_kin_rot' is not a scalar field of NRotSphere"),
     ("RotSphere", f'{CFS}(ParticleScalarFieldSaverPrms("speed", {ARGS}))',
      "fieldName 'speed' is not a scalar field of RotSphere particles; valid: id, tag, radius"),
-    ("RotSphere", f'{CFS}(ParticleScalarFieldSaverPrms("sigma_d", {ARGS}))',
-     "fieldName 'sigma_d' is not provided by dembatch"),
     ("NRotSphere", f'{CFS}(ParticleVectorFieldSaverPrms("position", "f", "RAW", 0, 10, 1))',
      "ParticleVectorFieldSaverPrms: fileFormat 'RAW' is not supported (ESyS 2.3.5 writes "
      "nothing for it here); valid: SUM, MAX, RAW_SERIES, RAW2, RAW_WITH_ID, DX"),
