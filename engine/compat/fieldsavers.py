@@ -55,6 +55,7 @@ import numpy as np
 from engine import fields
 from engine.compat import formats
 from engine.savers import PARTICLE_SCALARS, Saver, Schedule, check_field
+from engine.stress import STRESS_FIELDS
 
 _open_sinks: "weakref.WeakSet[TextSink]" = weakref.WeakSet()
 
@@ -256,6 +257,8 @@ def _check_field(prms, sim, vector: bool) -> None:
                              type(prms).__name__)
     if msg is not None:
         raise ValueError(msg)
+    if prms.fieldName in STRESS_FIELDS:     # the stress needs the force passes' positions
+        sim.record_force_pass = True
 
 
 @dataclass(frozen=True)

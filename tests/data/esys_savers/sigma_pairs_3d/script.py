@@ -1,8 +1,10 @@
 # Particle stress fields, 3D RotSphere: HertzMindlin, RotElastic and FrictionPrms groups over
 # the same contacts (their stresses add); saved at steps 0, 30, 60, 90
+import os
 from esys.lsm import *
 from esys.lsm.util import Vec3, BoundingBox
-sim = LsmMpi(numWorkerProcesses=1, mpiDimList=[1,1,1])
+NW = int(os.environ.get("NW", "1"))   # workers (default 1) split the box in x at 0
+sim = LsmMpi(numWorkerProcesses=NW, mpiDimList=[NW,1,1])
 sim.initNeighbourSearch(particleType="RotSphere", gridSpacing=3.0, verletDist=0.3)
 sim.setNumTimeSteps(100)
 sim.setTimeStepSize(0.0005)
