@@ -86,8 +86,8 @@ class Simulation:
         self.pre_step: list = []
         self.post_step: list = []
         self.savers: list = []
-        #: (step, positions, {id(wall): origin}) of the last force pass, kept only while a saver
-        #: needs ESyS's particle stress (engine/stress.py); ``record_force_pass`` turns it on
+        #: (step, positions, {id(wall or sphere body): origin or centre}) of the last force
+        #: pass, kept only while a saver needs ESyS's particle stress (engine/stress.py)
         self.force_pass = None
         self.record_force_pass = False
         self.step = 0
@@ -433,7 +433,8 @@ class Simulation:
         ctx = self.ctx
         if self.record_force_pass:
             self.force_pass = (self.step, p.pos.copy(),
-                               {id(w): w.origin.copy() for w in self.walls.values()})
+                               {**{id(w): w.origin.copy() for w in self.walls.values()},
+                                **{id(b): b.centre.copy() for b in self.sphere_bodies.values()}})
         zero_rows(p.force)
         if self.rotational:
             zero_rows(p.torque)

@@ -12,7 +12,10 @@ The points ESyS passes (its calcForces), hence what each law adds:
   pair laws (elastic, frictional, Hertzian, Hertz-Mindlin): the contact point
       c = x2 + r2/(r1 + r2) (x1 - x2); F on p1 and -F on p2 at c
   NRotBond, BrittleBeam / RotBond: the point c = x2 + r2/r0 (x1 - x2) (r0 = r1 + r2): likewise
+  CappedNRotBond: c = x2 + r2/(r1 + r2) (x1 - x2); NRotShortBond: c = x2 + r2/d0 (x1 - x2),
+      d0 the bond's rest length (ESyS's m_r0 there); both recomputed from X (stateless)
   elastic wall: c = x - dist n, F = k_eff (r - dist) n, so s += dist F (x) n
+  elastic sphere body: c = x - dist u (u the unit vector from the body's centre), likewise
   at the particle's centre (adds nothing): bonded and soft bonded walls, gravity, buoyancy, the
       damping laws, LinearDashpot, bonded triangle meshes and bonded 2-D meshes
 A law not in ``PAIR_STRESS`` / ``ZERO_STRESS`` / ``WALL_STRESS`` makes the fields fail with a
@@ -92,6 +95,39 @@ def _bond_on_first(v, X):
     return None, v.vec("force"), v.vec("cpos")
 
 
+def _central_bond(rest, point_r0):
+    """A stateless central bond (ESyS CBondedInteraction::calcForces and its kin), recomputed
+    from X: F = D f(d) on p2 (D = x1 - x2), at c = x2 + r2/r0 D."""
+    def fn(v, X):
+        D = _separation(v, X)
+        dx, dy, dz = D[:, 0], D[:, 1], D[:, 2]
+        d = np.sqrt(dx * dx + dy * dy + dz * dz)
+        f = rest(v, d)
+        F = np.stack([dx * f, dy * f, dz * f], axis=1)
+        r0 = point_r0(v)
+        c = X[v.second] + (v.p.rad[v.second] / r0)[:, None] * D
+        return None, -F, c
+    return fn
+
+
+def _capped_factor(v, d):
+    from engine.laws.capped_bond import CAP, K
+    e = (d - (v.p.rad[v.first] + v.p.rad[v.second])) / d
+    cap = v.const(CAP)
+    e = np.where(np.abs(e) > cap, (e / np.abs(e)) * cap, e)
+    return v.const(K) * e
+
+
+def _short_factor(v, d):
+    from engine.laws.short_bond import R0, K
+    return v.const(K) * (d - v.const(R0)) / d
+
+
+def _short_r0(v):
+    from engine.laws.short_bond import R0
+    return v.const(R0)
+
+
 PAIR_STRESS = {
     "NRotElasticPrms": _elastic, "RotElasticPrms": _elastic,
     "NRotFrictionPrms": _friction, "FrictionPrms": _friction, "RotFrictionPrms": _friction,
@@ -99,6 +135,9 @@ PAIR_STRESS = {
     "HertzianElasticPrms": _hertz, "HertzianViscoElasticPrms": _hertz,
     "NRotBondPrms": _bond_on_second, "BrittleBeamPrms": _bond_on_first,
     "RotBondPrms": _bond_on_first,
+    "CappedNRotBondPrms": _central_bond(_capped_factor,
+                                        lambda v: v.p.rad[v.first] + v.p.rad[v.second]),
+    "NRotShortBondPrms": _central_bond(_short_factor, _short_r0),
 }
 
 
@@ -122,7 +161,27 @@ def _elastic_wall(sim, g, X, origins, S):
     _apply(S, cand, f, c - x)
 
 
-WALL_STRESS = {"NRotElasticWallPrms": _elastic_wall}
+def _elastic_sphere_body(sim, g, X, origins, S):
+    from engine.laws.elastic_wall import wall_stiffness
+    b = g.wall
+    cand = g.candidates
+    x = X[cand]
+    p = x - origins.get(id(b), b.centre)[None, :]
+    norm = np.sqrt(p[:, 0] * p[:, 0] + p[:, 1] * p[:, 1] + p[:, 2] * p[:, 2])
+    dist = norm - b.radius
+    r = sim.particles.rad[cand]
+    on = dist < r
+    if not on.any():
+        return
+    cand, x, p, norm, dist, r = cand[on], x[on], p[on], norm[on], dist[on], r[on]
+    ke = np.array([wall_stiffness(g.prms.normalK, float(ri), sim.ctx.two_d) for ri in r])
+    u = p / norm[:, None]
+    f = (ke * (r - dist))[:, None] * u
+    _apply(S, cand, f, (x - dist[:, None] * u) - x)
+
+
+WALL_STRESS = {"NRotElasticWallPrms": _elastic_wall,
+               "NRotElasticSphereBodyPrms": _elastic_sphere_body}
 
 
 def _apply(S, slots, f, rel):
@@ -131,7 +190,7 @@ def _apply(S, slots, f, rel):
 
 
 def force_pass_state(sim):
-    """(X, {id(wall): origin}) of the last force pass."""
+    """(X, {id(wall or sphere body): origin or centre}) of the last force pass."""
     fp = getattr(sim, "force_pass", None)
     if fp is not None and fp[0] == sim.step:
         return fp[1], fp[2]
