@@ -67,7 +67,7 @@ MISSING_FIELDS: dict[str, str] = {}
 THERMAL = "RotThermalSphere"
 SCALAR_FIELDS["temperature"] = ()
 VECTOR_FIELDS["anglevector"] = ()
-for _n in ("id", "radius", "e_kin", "temperature"):
+for _n in ("id", "radius", "e_kin", "temperature", *STRESS_FIELDS):
     SCALAR_FIELDS[_n] += (THERMAL,)
 for _n in ("displacement", "position", "force", "velocity", "ang_velocity", "anglevector"):
     VECTOR_FIELDS[_n] += (THERMAL,)

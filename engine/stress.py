@@ -12,6 +12,7 @@ The points ESyS passes (its calcForces), hence what each law adds:
   pair laws (elastic, frictional, Hertzian, Hertz-Mindlin): the contact point
       c = x2 + r2/(r1 + r2) (x1 - x2); F on p1 and -F on p2 at c
   NRotBond, BrittleBeam / RotBond: the point c = x2 + r2/r0 (x1 - x2) (r0 = r1 + r2): likewise
+  RotThermalElastic, RotThermalFriction, RotThermalBond: their stored force and point, likewise
   CappedNRotBond: c = x2 + r2/(r1 + r2) (x1 - x2); NRotShortBond: c = x2 + r2/d0 (x1 - x2),
       d0 the bond's rest length (ESyS's m_r0 there); both recomputed from X (stateless)
   elastic wall: c = x - dist n, F = k_eff (r - dist) n, so s += dist F (x) n
@@ -19,7 +20,10 @@ The points ESyS passes (its calcForces), hence what each law adds:
   at the particle's centre (adds nothing): bonded and soft bonded walls, gravity, buoyancy, the
       damping laws, LinearDashpot, bonded triangle meshes and bonded 2-D meshes
 A law not in ``PAIR_STRESS`` / ``ZERO_STRESS`` / ``WALL_STRESS`` makes the fields fail with a
-one-line error naming it (its force-time point is not computed yet).
+one-line error naming it (its force-time point is not computed yet): today the elastic triangle
+and 2-D meshes (NRotElasticTriMeshPrms, NRotElasticLinMeshPrms, NRotElasticMesh2DPrms),
+HertzMindlinViscoPrms and VWFrictionPrms. The radii are those at save time: a RotThermalSphere
+with thermal expansion changes them after the force pass (not measured).
 
 How, without slowing the ordinary step: the pair and bond laws already keep, per interaction,
 the force of the last force pass and its contact point (the columns their interaction field
@@ -138,6 +142,9 @@ PAIR_STRESS = {
     "CappedNRotBondPrms": _central_bond(_capped_factor,
                                         lambda v: v.p.rad[v.first] + v.p.rad[v.second]),
     "NRotShortBondPrms": _central_bond(_short_factor, _short_r0),
+    # the thermal laws keep ESyS's force (zero while apart) and point
+    "RotThermalElasticPrms": _bond_on_second, "RotThermalFrictionPrms": _hertz_friction,
+    "RotThermalBondPrms": _bond_on_first,
 }
 
 

@@ -76,7 +76,7 @@ def test_stress_of_a_pair_by_hand():
 @pytest.mark.mpi
 @pytest.mark.slow
 @pytest.mark.parametrize("case", ["sigma_2d", "sigma_3d", "sigma_pairs_2d", "sigma_pairs_3d",
-                                  "sigma_bonds_3d"])
+                                  "sigma_bonds_3d", "sigma_thermal_3d"])
 def test_stress_on_two_ranks(case, mpiexec, tmp_path):
     """The cases on 2 ranks split at x = 0 (particles on both sides): the files ESyS wrote
     with 1 worker (and, measured, with 2)."""
