@@ -9,7 +9,7 @@ particle's position in that pass. Its fields:
                   norm; the trace is not divided by 3 and no area scaling is applied)
 
 The points ESyS passes (its calcForces), hence what each law adds:
-  pair laws (elastic, frictional, Hertzian, Hertz-Mindlin): the contact point
+  pair laws (elastic, frictional, VWFriction, Hertzian, Hertz-Mindlin): the contact point
       c = x2 + r2/(r1 + r2) (x1 - x2); F on p1 and -F on p2 at c
   NRotBond, BrittleBeam / RotBond: the point c = x2 + r2/r0 (x1 - x2) (r0 = r1 + r2): likewise
   RotThermalElastic, RotThermalFriction, RotThermalBond: their stored force and point, likewise
@@ -22,8 +22,9 @@ The points ESyS passes (its calcForces), hence what each law adds:
 A law not in ``PAIR_STRESS`` / ``ZERO_STRESS`` / ``WALL_STRESS`` makes the fields fail with a
 one-line error naming it (its force-time point is not computed yet): today the elastic triangle
 and 2-D meshes (NRotElasticTriMeshPrms, NRotElasticLinMeshPrms, NRotElasticMesh2DPrms),
-HertzMindlinViscoPrms and VWFrictionPrms. The radii are those at save time: a RotThermalSphere
-with thermal expansion changes them after the force pass (not measured).
+and HertzMindlinViscoPrms (its normal damping force is not stored). The radii are those at save
+time: a RotThermalSphere with thermal expansion changes them after the force pass (not
+measured).
 
 How, without slowing the ordinary step: the pair and bond laws already keep, per interaction,
 the force of the last force pass and its contact point (the columns their interaction field
@@ -135,6 +136,7 @@ def _short_r0(v):
 PAIR_STRESS = {
     "NRotElasticPrms": _elastic, "RotElasticPrms": _elastic,
     "NRotFrictionPrms": _friction, "FrictionPrms": _friction, "RotFrictionPrms": _friction,
+    "VWFrictionPrms": _friction,        # ESyS 2.3.5 runs a plain CFrictionInteraction for it
     "HertzMindlinPrms": _hertz_friction, "HertzianViscoElasticFrictionPrms": _hertz_friction,
     "HertzianElasticPrms": _hertz, "HertzianViscoElasticPrms": _hertz,
     "NRotBondPrms": _bond_on_second, "BrittleBeamPrms": _bond_on_first,

@@ -30,14 +30,14 @@ sim.createParticle(NRotSphere(id=1, posn=Vec3(0.9,0,0), radius=0.5, mass=1.0))
 
 def test_law_without_points_is_one_line_error(tmp_path):
     script = tmp_path / "script.py"
-    script.write_text(HEAD + 'sim.createInteractionGroup(VWFrictionPrms(name="vw", normalK=1000.0, '
-                      'staticMu=0.4, shearK=100.0, alpha=0.5))\n'
+    script.write_text(HEAD + 'sim.createInteractionGroup(HertzMindlinViscoPrms(name="vw", '
+                      'youngsModulus=1000.0, poissonsRatio=0.3, dynamicMu=0.4, restitution=0.8))\n'
                       'sim.createFieldSaver(ParticleScalarFieldSaverPrms("sigma_d", "f", "SUM", '
                       '0, 10, 1))\nsim.run()\n')
     with pytest.raises(ValueError) as exc:
         run_esys_script(script, tmp_path)
     text = str(exc.value)
-    assert "'vw' (VWFrictionPrms) does not provide its forces' application points" in text
+    assert "'vw' (HertzMindlinViscoPrms) does not provide its forces' application points" in text
     assert "\n" not in text
 
 

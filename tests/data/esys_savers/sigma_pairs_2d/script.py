@@ -1,5 +1,6 @@
-# Particle stress fields, 2D NRotSphere: NRotFriction, HertzianElastic and HertzianViscoElasticFriction groups over
-# the same contacts (their stresses add); saved at steps 0, 30, 60, 90
+# Particle stress fields, 2D NRotSphere: NRotFriction, HertzianElastic, VWFriction and
+# HertzianViscoElasticFriction groups over the same contacts (their stresses add); saved at
+# steps 0, 30, 60, 90
 import os
 from esys.lsm import *
 from esys.lsm.util import Vec3, BoundingBox
@@ -21,6 +22,7 @@ for i, x, r, m, v, w in specs:
     sim.createParticle(p)
 sim.createInteractionGroup(NRotFrictionPrms(name="nf", normalK=3000.0, dynamicMu=0.4, shearK=1000.0, scaling=True))
 sim.createInteractionGroup(HertzianElasticPrms(name="he", E=10000.0, nu=0.3))
+sim.createInteractionGroup(VWFrictionPrms(name="vw", normalK=1000.0, staticMu=0.4, shearK=500.0, alpha=0.5))
 sim.createInteractionGroup(HertzianViscoElasticFrictionPrms(name="hv", A=0.01, E=5000.0, nu=0.3, dynamicMu=0.4, shearK=2000.0))
 for k, (f, fmt) in enumerate([("sigma_d", "RAW_WITH_POS_ID"), ("sigma_xx_2d", "RAW_SERIES"),
                               ("sigma_xy_2d", "RAW_SERIES"), ("sigma_yy_2d", "SUM")]):
