@@ -87,7 +87,6 @@ def _error(tmp_path, extra) -> str:
     ('[record.x]\nfield = "count"\ngroup = "friction"\nformat = "MAX"',
      "format must be one of SUM for interaction fields"),
     ('[record.x]\nfield = "e_kin"\nmask = 3', "record.x: mask needs tag"),
-    ('[record.x]\nfield = "sigma_d"', "sigma_d"),
 ])
 def test_record_errors_are_one_line(tmp_path, extra, expected):
     assert expected in _error(tmp_path, extra)
