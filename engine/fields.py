@@ -172,8 +172,18 @@ def _check(sim, field: str) -> bool:
 
 def _stress_of(sim) -> np.ndarray:
     """ESyS's stress matrices of the particle slots (engine/stress.py); from now on the
-    simulation records its force passes for them."""
-    sim.record_force_pass = True
+    simulation records its force passes and the pair groups' force records for them. A pair
+    group that kept no force records in the last force pass (no sigma_* saver asked before it)
+    is a one-line error."""
+    if not sim.record_force_pass:
+        sim.record_force_pass = True
+        sim.sync_saver_fields()
+    lean = [g.name for g in sim.pair_groups if sim.step > 0 and (
+        not getattr(g, "fields_on", True) or getattr(g, "fields_from", 0) > sim.step)]
+    if lean:
+        raise ValueError(f"particle stress (sigma_*) needs the force records of interaction "
+                         f"groups {', '.join(lean)}, kept from the step after a sigma_* saver "
+                         f"is added: add it (sim.savers) before the steps it reads")
     return particle_stress(sim)
 
 

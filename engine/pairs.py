@@ -131,6 +131,9 @@ class PairGroup:
         elif self._lean():              # what init_history would set there: zeros
             self.history[idx] = 0.0
 
+    #: the first step whose force pass kept the field columns (set by enable_fields)
+    fields_from = 0
+
     @property
     def fields_on(self) -> bool:
         """Whether the group keeps the history columns its field savers read."""
@@ -143,6 +146,7 @@ class PairGroup:
         lean, full = self.history.shape[1], rec.history_width
         if lean == full:
             return
+        self.fields_from = sim.step + 1     # the first force pass that keeps them
         wide = np.zeros((self.history.shape[0], full))
         wide[:, :lean] = self.history
         init = getattr(self.prms, "init_history", None)

@@ -468,25 +468,31 @@ class Simulation:
         self.sync_saver_fields()
         self._rebuild()
         self._started = True
-        from engine.stress import needs_stress
-        self.record_force_pass = self.record_force_pass or any(map(needs_stress, self.savers))
         for s in self.savers:
             s.on_step(self)
 
     def sync_saver_fields(self) -> None:
         """Groups that a saver reads interaction fields of keep them from now on
         (PairGroup.enable_fields; without such a saver a group's history holds only what its
-        law needs, so the step does not pay for the fields). Cheap when the savers have not
-        changed; called before every step's neighbour rebuild and force pass."""
-        if len(self.savers) == getattr(self, "_savers_seen", -1):
+        law needs, so the step does not pay for the fields); a particle stress saver (sigma_*,
+        engine/stress.py) needs every pair group's and the force pass's positions
+        (``record_force_pass``). Cheap when nothing changed; called before every step's
+        neighbour rebuild and force pass."""
+        from engine.stress import needs_stress
+        key = (len(self.savers), len(self.pair_groups), self.record_force_pass)
+        if key == getattr(self, "_saver_key", None):
             return
-        self._savers_seen = len(self.savers)
+        if any(map(needs_stress, self.savers)):
+            self.record_force_pass = True
+        wanted = list(self.pair_groups) if self.record_force_pass else []
         for s in self.savers:
             spec = getattr(s, "spec", None) or {}
             if str(spec.get("kind", "")).startswith("interaction_") and "group" in spec:
-                g = self.group(spec["group"])
-                if hasattr(g, "enable_fields"):
-                    g.enable_fields(self)
+                wanted.append(self.group(spec["group"]))
+        for g in wanted:
+            if hasattr(g, "enable_fields"):
+                g.enable_fields(self)
+        self._saver_key = (len(self.savers), len(self.pair_groups), self.record_force_pass)
 
     def inner_bounds(self):
         """(lo, hi, which axes to test) of the grid-aligned domain; cached."""

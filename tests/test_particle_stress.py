@@ -41,15 +41,15 @@ def test_law_without_points_is_one_line_error(tmp_path):
     assert "\n" not in text
 
 
-def test_stress_of_a_pair_by_hand():
+def test_stress_of_a_pair_by_hand(tmp_path, monkeypatch):
     """Two NRotSpheres pressed together in x: s_00 = -F_x (c - x)_x on each, sigma_d as ESyS
-    (squared Frobenius norm of s - tr(s) I); a saver asked first after step 1 still reads that
-    step's force pass exactly (the run records it from the first stress request on, and before
-    that the step undone, x - v dt)."""
+    (squared Frobenius norm of s - tr(s) I); without a stress saver before the step a request
+    is a one-line error (the groups kept no force records)."""
     from engine import fields
     from engine.compat import lsm
     from engine.compat.vec import BoundingBox, Vec3
 
+    monkeypatch.chdir(tmp_path)             # the saver's file
     sim = lsm.LsmMpi(numWorkerProcesses=1, mpiDimList=[1, 1, 1])
     sim.initNeighbourSearch(particleType="NRotSphere", gridSpacing=2.5, verletDist=0.2)
     sim.setTimeStepSize(0.001)
@@ -57,6 +57,20 @@ def test_stress_of_a_pair_by_hand():
     sim.createParticle(lsm.NRotSphere(id=0, posn=Vec3(0, 0, 0), radius=0.5, mass=1.0))
     sim.createParticle(lsm.NRotSphere(id=1, posn=Vec3(0.9, 0, 0), radius=0.5, mass=1.0))
     sim.createInteractionGroup(lsm.NRotElasticPrms(name="e", normalK=1000.0, scaling=False))
+    sim.setNumTimeSteps(1)
+    sim.run()
+    eng = sim._engine()
+    with pytest.raises(ValueError, match="needs the force records of interaction groups e") as e:
+        fields.particle_field(eng, "sigma_xx_2d")        # no saver asked before the step
+    assert "\n" not in str(e.value)
+    sim = lsm.LsmMpi(numWorkerProcesses=1, mpiDimList=[1, 1, 1])
+    sim.initNeighbourSearch(particleType="NRotSphere", gridSpacing=2.5, verletDist=0.2)
+    sim.setTimeStepSize(0.001)
+    sim.setSpatialDomain(BoundingBox(Vec3(-10, -10, -10), Vec3(10, 10, 10)))
+    sim.createParticle(lsm.NRotSphere(id=0, posn=Vec3(0, 0, 0), radius=0.5, mass=1.0))
+    sim.createParticle(lsm.NRotSphere(id=1, posn=Vec3(0.9, 0, 0), radius=0.5, mass=1.0))
+    sim.createInteractionGroup(lsm.NRotElasticPrms(name="e", normalK=1000.0, scaling=False))
+    sim.createFieldSaver(lsm.ParticleScalarFieldSaverPrms("sigma_d", "sd.dat", "SUM", 0, 1, 1))
     sim.setNumTimeSteps(1)
     sim.run()
     eng = sim._engine()
