@@ -60,7 +60,7 @@ from numba import njit
 
 from engine import fields
 from engine.laws import law_of
-from engine.laws.fields import InteractionView
+from engine.laws.fields import InteractionView, count_one
 from engine.neighbours import min_image_rows
 from engine.pairs import prms_of
 
@@ -266,9 +266,14 @@ def _sequential_sum(values: np.ndarray):
 
 def interaction_sum(sim, group, kind: str, field: str, tag=None):
     """ESyS's SUM of an interaction field: float (scalar, checked) or (3,) (vector)."""
-    if law_fields(group) is None and kind == "scalar":
+    fields_ = law_fields(group)
+    if fields_ is None and kind == "scalar":
         check_field(group, kind, field)
         return INTERACTION_SCALARS[field](sim, group)
+    if kind == "scalar" and fields_.scalar.get(field) is count_one:
+        # a sum of ones: the number of interactions counted (exact in floating point)
+        n = _view(sim, group, tag).n
+        return float(sim.reduce_sum(np.asarray(float(n))))
     _, values = interaction_values(sim, group, kind, field, tag)
     total = sim.reduce_sum(np.asarray(_sequential_sum(values), float))
     return float(total) if kind != "vector" else np.asarray(total, float)

@@ -198,22 +198,35 @@ def brittle_beam_energy(const, state):
     return e
 
 
-def _part(col, k):
-    def energy(v):
-        kk = v.const(k)
-        x = v.col(col)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return np.where(kk != 0.0, 0.5 * (x * x) / kk, 0.0)
-    return energy
+@njit(cache=True, error_model="numpy")
+def bond_energies(const, state, rows, part):
+    """Per bond of ``rows``: 0.5 x^2 / k of energy part ``part`` (0..3: normal Fn with kr,
+    shear Fs with ks, twist Mt with kt, bend Mb with kb; 0 where k == 0), or for part -1 the
+    sum ((normal + shear) + twist) + bend, ESyS's order."""
+    out = np.empty(rows.shape[0])
+    for q in range(rows.shape[0]):
+        b = rows[q]
+        total = 0.0
+        for m in range(4):
+            if part >= 0 and m != part:
+                continue
+            c = (N_FORCE, SH_FORCE, T_MOMENT, B_MOMENT)[m]
+            k = (KR, KS, KT, KB)[m]
+            kk = const[b, k]
+            x = state[b, c]
+            e = 0.5 * (x * x) / kk if kk != 0.0 else 0.0
+            total = e if (m == 0 or part >= 0) else total + e
+        out[q] = total
+    return out
 
 
-_E_PARTS = {"e_pot_normal": _part("n_force", KR), "e_pot_shear": _part("sh_force", KS),
-            "e_pot_twist": _part("t_moment", KT), "e_pot_bend": _part("b_moment", KB)}
+def _part(m):
+    return lambda v: bond_energies(v.group.const, v.group.state, v.rows, m)
 
 
-def _energy(v):
-    parts = [f(v) for f in _E_PARTS.values()]
-    return ((parts[0] + parts[1]) + parts[2]) + parts[3]
+_E_PARTS = {"e_pot_normal": _part(0), "e_pot_shear": _part(1), "e_pot_twist": _part(2),
+            "e_pot_bend": _part(3)}
+_energy = _part(-1)
 
 
 def _criterion(v):

@@ -43,6 +43,7 @@ Which interactions a group lists, and what a new one holds, follow ESyS's intera
 """
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -79,20 +80,39 @@ class InteractionView:
         self.p = sim.particles
         self.ctx = sim.ctx
         self.rows = rows
-        if group.category == "bond":
-            a, b = group.s1[rows], group.s2[rows]
-            self.flip = np.zeros(rows.shape[0], np.bool_)
+        self._bond = group.category == "bond"
+        if self._bond:
             self._names = getattr(group.prms, "state_columns", ())
-            self._data = group.state[rows]
         else:
-            a, b = group.pi[rows], group.pj[rows]
-            self.flip = self.p.id[a] > self.p.id[b]
             from engine.laws.registry import law_of
             self._names = law_of(group.prms).history
-            self._data = group.history[rows]
-        self.first = a
-        self.s1 = np.where(self.flip, b, a)
-        self.s2 = np.where(self.flip, a, b)
+
+    # what a field reads is made when it is first read (a saver runs every step)
+    @functools.cached_property
+    def first(self) -> np.ndarray:
+        return (self.group.s1 if self._bond else self.group.pi)[self.rows]
+
+    @functools.cached_property
+    def _other(self) -> np.ndarray:
+        return (self.group.s2 if self._bond else self.group.pj)[self.rows]
+
+    @functools.cached_property
+    def flip(self) -> np.ndarray:
+        if self._bond:
+            return np.zeros(self.rows.shape[0], np.bool_)
+        return self.p.id[self.first] > self.p.id[self._other]
+
+    @functools.cached_property
+    def s1(self) -> np.ndarray:
+        return self.first if self._bond else np.where(self.flip, self._other, self.first)
+
+    @functools.cached_property
+    def s2(self) -> np.ndarray:
+        return self._other if self._bond else np.where(self.flip, self.first, self._other)
+
+    @functools.cached_property
+    def _data(self) -> np.ndarray:
+        return (self.group.state if self._bond else self.group.history)[self.rows]
 
     @property
     def n(self) -> int:
