@@ -229,7 +229,7 @@ def test_data_scripts_are_the_tutorials_with_fewer_steps():
 
 
 def _run(script: str, tmp_path: Path, monkeypatch) -> list[Path]:
-    from tests.helpers import run_esys_script
+    from helpers import run_esys_script
     for name in SCRIPTS:
         shutil.copy(DATA / name, tmp_path)
     run_esys_script(tmp_path / script, tmp_path)
@@ -282,7 +282,7 @@ def test_vtk_package_renders(vis, tmp_path, monkeypatch):
     text = text.replace("from esys.lsm.vis import povray", "from esys.lsm.vis import vtk")
     text = text.replace("pkg = povray", "pkg = vtk").replace("(300)", "(200)")
     (tmp_path / "bingle_vtk.py").write_text(text)
-    from tests.helpers import run_esys_script
+    from helpers import run_esys_script
     run_esys_script(tmp_path / "bingle_vtk.py", tmp_path)
     imgs = _check_frames(sorted(tmp_path.glob("*.png")), ["snap_0000.png", "snap_0100.png"])
     esys = _png(DATA / "esys_bingle_vis_snap_0000.png")     # POV-Ray's view is 2.5% larger
