@@ -60,3 +60,24 @@ def run_esys_script(script: Path, cwd: Path) -> str:
     finally:
         os.chdir(old)
     return buf.getvalue()
+
+
+def run_model(script, model: str, steps: int, out, ranks: int = 1) -> dict:
+    """Run a model driver (``tests/*_models.py MODEL STEPS OUT``) in a new process, on
+    ``ranks`` real MPI ranks when more than one; what it saved (an .npz) as a dict."""
+    from dembatch.schedulers import mpiexec
+    cmd = [sys.executable, str(script), model, str(steps), str(out)]
+    if ranks > 1:
+        cmd = [mpiexec(), "-n", str(ranks)] + cmd
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
+    env["PYTHONPATH"] = os.pathsep.join(sys.path)
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    import numpy as np
+    return dict(np.load(out))
+
+
+def rel_dev(a: dict, b: dict, field: str) -> float:
+    """Largest |a - b| of ``field`` relative to the largest |a|."""
+    import numpy as np
+    return np.abs(a[field] - b[field]).max() / max(np.abs(a[field]).max(), 1e-300)

@@ -14,9 +14,9 @@ from pathlib import Path
 import bond_models
 import numpy as np
 import pytest
-from helpers import run_esys_script
+from helpers import rel_dev as _rel
+from helpers import run_esys_script, run_model
 
-from dembatch.schedulers import mpiexec
 from engine import Domain, Simulation
 from engine.checkpoint import save_checkpoint
 from engine.laws.capped_bond import CappedNRotBondPrms
@@ -162,17 +162,8 @@ def test_bond_law_resumes_bit_for_bit_in_a_new_process(law, tmp_path):
 
 
 def _run(model, steps, out, ranks=1):
-    cmd = [sys.executable, str(HERE / "bond_models.py"), model, str(steps), str(out)]
-    if ranks > 1:
-        cmd = [mpiexec(), "-n", str(ranks)] + cmd
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return dict(np.load(out))
+    return run_model(HERE / "bond_models.py", model, steps, out, ranks)
 
-
-def _rel(a, b, field):
-    return np.abs(a[field] - b[field]).max() / max(np.abs(a[field]).max(), 1e-300)
 
 
 @pytest.mark.mpi

@@ -12,8 +12,9 @@ from pathlib import Path
 import hertz_models
 import numpy as np
 import pytest
+from helpers import rel_dev as _rel
+from helpers import run_model
 
-from dembatch.schedulers import mpiexec
 from engine.checkpoint import save_checkpoint
 from engine.laws import law_of
 
@@ -94,17 +95,8 @@ def test_hertzian_law_resumes_bit_for_bit_in_a_new_process(law, tmp_path):
 
 
 def _run(model, steps, out, ranks=1):
-    cmd = [sys.executable, str(HERE / "hertz_models.py"), model, str(steps), str(out)]
-    if ranks > 1:
-        cmd = [mpiexec(), "-n", str(ranks)] + cmd
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return dict(np.load(out))
+    return run_model(HERE / "hertz_models.py", model, steps, out, ranks)
 
-
-def _rel(a, b, field):
-    return np.abs(a[field] - b[field]).max() / max(np.abs(a[field]).max(), 1e-300)
 
 
 @pytest.mark.mpi

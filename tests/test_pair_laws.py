@@ -13,8 +13,9 @@ from pathlib import Path
 import numpy as np
 import pair_models
 import pytest
+from helpers import rel_dev as _rel
+from helpers import run_model
 
-from dembatch.schedulers import mpiexec
 from engine.checkpoint import load_checkpoint, save_checkpoint
 
 HERE = Path(__file__).parent
@@ -141,17 +142,8 @@ def test_sphere_body_and_vw_time_step_in_a_checkpoint(tmp_path):
 
 
 def _run(model, steps, out, ranks=1):
-    cmd = [sys.executable, str(HERE / "pair_models.py"), model, str(steps), str(out)]
-    if ranks > 1:
-        cmd = [mpiexec(), "-n", str(ranks)] + cmd
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return dict(np.load(out))
+    return run_model(HERE / "pair_models.py", model, steps, out, ranks)
 
-
-def _rel(a, b, field):
-    return np.abs(a[field] - b[field]).max() / max(np.abs(a[field]).max(), 1e-300)
 
 
 @pytest.mark.mpi

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import thermal_models
+from helpers import run_model
 
-from dembatch.schedulers import mpiexec
 from engine import (
     Domain,
     RotThermalBondPrms,
@@ -178,14 +178,7 @@ def test_thermal_model_resumes_bit_for_bit_in_a_new_process(model, tmp_path):
 
 
 def _run(model, steps, out, ranks=1):
-    cmd = [sys.executable, str(HERE / "thermal_models.py"), model, str(steps), str(out)]
-    if ranks > 1:
-        cmd = [mpiexec(), "-n", str(ranks)] + cmd
-    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "OMPI_"))}
-    env["PYTHONPATH"] = os.pathsep.join(sys.path)
-    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600, env=env)
-    assert r.returncode == 0, r.stdout + r.stderr
-    return dict(np.load(out))
+    return run_model(HERE / "thermal_models.py", model, steps, out, ranks)
 
 
 @pytest.mark.mpi
